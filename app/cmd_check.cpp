@@ -1,0 +1,44 @@
+// lightlab check SCENE…: validate scene files without any GL.
+#include "common.h"
+
+#include "scene/mesh.h"
+
+#include <iostream>
+
+namespace lightlab::app {
+namespace {
+
+struct CheckArgs {
+  std::vector<std::string> scenes;
+  bool quiet = false;
+};
+
+int runCheck(const CheckArgs& a) {
+  int bad = 0;
+  for (const auto& arg : a.scenes) {
+    auto scene = loadSceneArg(arg);
+    if (!scene) {
+      ++bad;
+      continue;
+    }
+    if (!a.quiet) {
+      std::size_t triangles = 0;
+      for (const auto& o : scene->objects) triangles += scene::triangleCount(o.mesh);
+      std::cout << arg << ": ok (" << scene->lights.size() << " lights, " << scene->objects.size()
+                << " objects, " << triangles << " triangles"
+                << (scene::glRefusals(*scene).empty() ? "" : ", reference only") << ")\n";
+    }
+  }
+  return bad ? kExitBadInput : kExitOk;
+}
+
+}  // namespace
+
+Runner addCheck(CLI::App& cmd) {
+  auto a = std::make_shared<CheckArgs>();
+  cmd.add_option("scenes", a->scenes, "scene files (or built-in names)")->required();
+  cmd.add_flag("-q,--quiet", a->quiet, "print only errors");
+  return [a] { return runCheck(*a); };
+}
+
+}  // namespace lightlab::app

@@ -1,0 +1,167 @@
+// lightlab gallery --out DIR: every built-in scene to PNG and EXR, and an index.html contact
+// sheet with each scene's name and what to notice.
+#include "common.h"
+
+#include "builtin_scenes.h"
+#include "html.h"
+#include "image/atomic_file.h"
+#include "scene/mesh.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace lightlab::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct GalleryArgs {
+  std::string out = "gallery";
+  std::string size;
+  std::string driver = "llvmpipe";
+  std::vector<std::string> only;
+  bool list = false;
+};
+
+struct Entry {
+  const scene::Scene* scene;
+  bool rendered = false;
+  std::string note;  // why not rendered, or the GL renderer
+  double seconds = 0;
+  std::size_t triangles = 0;
+};
+
+std::string indexHtml(const std::vector<Entry>& entries, const std::string& renderer) {
+  std::ostringstream h;
+  h << htmlHead("lightlab gallery")
+    << "<h1>lightlab gallery</h1>\n<p class=sub>Every scene of the lecture on local "
+       "illumination (chapter 7), rendered by genuine OpenGL fixed-function lighting: "
+    << htmlEscape(renderer)
+    << ". PNG from an RGBA8 render, EXR from an RGBA32F render; values "
+       "are linear.</p>\n<div class=grid>\n";
+  for (const Entry& e : entries) {
+    const scene::Scene& s = *e.scene;
+    h << "<figure id='" << htmlEscape(s.name) << "'>";
+    if (e.rendered)
+      h << "<a href='" << htmlEscape(s.name) << ".png'><img src='" << htmlEscape(s.name)
+        << ".png' alt='" << htmlEscape(s.info.title) << "' width=256></a>";
+    else
+      h << "<div class=missing>" << htmlEscape(e.note) << "</div>";
+    h << "<figcaption><b>" << htmlEscape(s.info.title.empty() ? s.name : s.info.title) << "</b>";
+    if (!s.info.lecture.empty())
+      h << " <span class=sec>§" << htmlEscape(s.info.lecture) << "</span>";
+    h << "<br><code>" << htmlEscape(s.name) << "</code>";
+    if (e.rendered)
+      h << " · <a href='" << htmlEscape(s.name) << ".exr'>exr</a> · " << e.triangles
+        << " triangles · " << formatMs(e.seconds);
+    h << "<p>" << htmlEscape(s.info.notice) << "</p></figcaption></figure>\n";
+  }
+  h << "</div>\n" << htmlFoot();
+  return h.str();
+}
+
+int runGallery(const GalleryArgs& a) {
+  auto all = loadGallery();
+  if (!all) return kExitBadInput;
+  std::vector<scene::Scene> scenes;
+  for (auto& s : *all)
+    if (a.only.empty() || std::find(a.only.begin(), a.only.end(), s.name) != a.only.end())
+      scenes.push_back(std::move(s));
+  if (a.list) {
+    for (const auto& s : scenes)
+      std::cout << s.name << "\t" << s.info.title
+                << (scene::glRefusals(s).empty() ? "" : " (reference)") << "\n";
+    return kExitOk;
+  }
+  int width = 0, height = 0;
+  if (!a.size.empty()) {
+    std::string error;
+    if (!parseSize(a.size, width, height, error)) {
+      std::cerr << "lightlab gallery: error: " << error << "\n";
+      return kExitBadInput;
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  if (ec || !fs::is_directory(a.out)) {
+    std::cerr << "lightlab gallery: error: --out " << a.out << ": cannot create the directory ("
+              << ec.message() << ")\n";
+    return kExitBadInput;
+  }
+  selectDriver(a.driver);
+  std::vector<Entry> entries;
+  std::string renderer;
+  Progress progress("gallery", scenes.size());
+  int failures = 0;
+  for (const auto& s : scenes) {
+    progress.step(s.name);
+    Entry e{&s};
+    for (const auto& o : s.objects) e.triangles += scene::triangleCount(o.mesh);
+    if (!scene::glRefusals(s).empty()) {
+      e.note = "reference only: outside GL's ranges (target = \"reference\")";
+      entries.push_back(e);
+      continue;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    GlRender r8 = renderGl(s, gl::PixelFormat::RGBA8, width, height, a.driver);
+    GlRender rf = r8.error.empty() ? renderGl(s, gl::PixelFormat::RGBA32F, width, height, a.driver)
+                                   : GlRender{};
+    e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const GlRender& bad = !r8.error.empty() ? r8 : rf;
+    if (!bad.error.empty()) {
+      std::cerr << "lightlab gallery: " << s.name << ": error: " << bad.error << "\n";
+      if (bad.exitCode == kExitEnvironment) return kExitEnvironment;
+      e.note = "GL error: " + bad.error;
+      ++failures;
+      entries.push_back(e);
+      continue;
+    }
+    renderer = r8.context.renderer + " — " + r8.context.version;
+    Provenance p{r8.context.renderer,
+                 r8.context.version,
+                 LIGHTLAB_COMMIT,
+                 cpuFeatures(),
+                 std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "",
+                 s.name};
+    const fs::path base = fs::path(a.out) / s.name;
+    std::string error = image::writePng(base.string() + ".png", r8.color8, metadataFor(p));
+    if (error.empty()) error = image::writeExr(base.string() + ".exr", rf.color, metadataFor(p));
+    if (!error.empty()) {
+      std::cerr << "lightlab gallery: error: " << error << "\n";
+      return kExitBadInput;
+    }
+    e.rendered = true;
+    entries.push_back(e);
+  }
+  const std::string index = (fs::path(a.out) / "index.html").string();
+  if (std::string error = image::writeFileAtomic(index, indexHtml(entries, renderer));
+      !error.empty()) {
+    std::cerr << "lightlab gallery: error: " << error << "\n";
+    return kExitBadInput;
+  }
+  std::cout << "gallery: " << entries.size() << " scenes, "
+            << std::count_if(entries.begin(), entries.end(),
+                             [](const Entry& e) { return e.rendered; })
+            << " rendered by GL → " << index << "\n";
+  return failures ? kExitFailed : kExitOk;
+}
+
+}  // namespace
+
+Runner addGallery(CLI::App& cmd) {
+  auto a = std::make_shared<GalleryArgs>();
+  cmd.add_option("-o,--out", a->out, "output directory")->capture_default_str();
+  cmd.add_option("--size", a->size, "image size WxH for every scene (default: each scene's)");
+  cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
+      ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
+      ->capture_default_str();
+  cmd.add_option("--only", a->only, "only these built-in scenes");
+  cmd.add_flag("--list", a->list, "list the built-in scenes and exit");
+  return [a] { return runGallery(*a); };
+}
+
+}  // namespace lightlab::app

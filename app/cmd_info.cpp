@@ -1,0 +1,99 @@
+// lightlab info: the GL renderers found, versions, backends and libraries.
+// OSMesa reads GALLIUM_DRIVER once per process, so each driver is asked in a child process.
+#include "common.h"
+
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace lightlab::app {
+namespace {
+
+struct InfoArgs {
+  std::string childDriver;  // internal: report one driver's context and exit
+  std::string childBackend = "osmesa";
+};
+
+int runChild(const InfoArgs& a) {
+  selectDriver(a.childDriver);
+  gl::BackendOptions options;
+  options.kind = a.childBackend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa;
+  options.driver = a.childDriver;
+  options.width = options.height = 16;
+  gl::BackendResult created = gl::createBackend(options);
+  if (!created.backend) {
+    std::cout << "error\t" << created.error << "\n";
+    return kExitEnvironment;
+  }
+  const gl::ContextInfo info = created.backend->info();
+  std::cout << "ok\t" << info.renderer << "\t" << info.version << "\t" << info.vendor << "\n";
+  return kExitOk;
+}
+
+// Runs this program again as `info --child-driver D` and returns its one line.
+std::string askChild(const std::string& backend, const std::string& driver) {
+  // popen runs /bin/sh, whose /proc/self/exe is the shell: resolve our own path first.
+  std::error_code ec;
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  if (ec) return "error\tcannot find this program's path (" + ec.message() + ")";
+  const std::string cmd = "'" + self + "' info --child-backend " + backend + " --child-driver " +
+                          driver + " 2>/dev/null";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return "error\tcannot start a child process";
+  std::string line;
+  std::array<char, 512> buf{};
+  while (std::fgets(buf.data(), int(buf.size()), pipe)) line += buf.data();
+  const int status = ::pclose(pipe);
+  if (line.empty())
+    return "error\tthe child process failed (status " + std::to_string(status) + ")";
+  if (!line.empty() && line.back() == '\n') line.pop_back();
+  return line;
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> parts;
+  std::size_t start = 0, tab;
+  while ((tab = s.find('\t', start)) != std::string::npos) {
+    parts.push_back(s.substr(start, tab - start));
+    start = tab + 1;
+  }
+  parts.push_back(s.substr(start));
+  return parts;
+}
+
+int runInfo(const InfoArgs& a) {
+  if (!a.childDriver.empty()) return runChild(a);
+  std::cout << versionString() << "\n\nGL renderers (one child process per driver):\n";
+  bool any = false;
+  for (const char* backend : {"osmesa", "egl"}) {
+    for (const char* driver : {"llvmpipe", "softpipe"}) {
+      const auto parts = split(askChild(backend, driver));
+      std::cout << "  " << backend << " / " << driver << ": ";
+      if (parts[0] == "ok" && parts.size() >= 4) {
+        any = true;
+        std::cout << parts[1] << " — " << parts[2] << " (" << parts[3] << ")\n";
+      } else {
+        std::cout << "unavailable: " << (parts.size() > 1 ? parts[1] : parts[0]) << "\n";
+      }
+    }
+  }
+  std::cout << "\nCPU: " << cpuFeatures() << "\n";
+  std::cout << "Libraries: OpenImageIO " << LIGHTLAB_OIIO_VERSION << ", toml++ "
+            << LIGHTLAB_TOML_VERSION << ", GLM " << LIGHTLAB_GLM_VERSION << ", CLI11 "
+            << LIGHTLAB_CLI11_VERSION << ", nlohmann-json " << LIGHTLAB_JSON_VERSION
+            << ", OSMesa API " << LIGHTLAB_OSMESA_VERSION << "\n";
+  return any ? kExitOk : kExitEnvironment;
+}
+
+}  // namespace
+
+Runner addInfo(CLI::App& cmd) {
+  auto a = std::make_shared<InfoArgs>();
+  cmd.add_option("--child-driver", a->childDriver)->group("");  // internal
+  cmd.add_option("--child-backend", a->childBackend)->group("");
+  return [a] { return runInfo(*a); };
+}
+
+}  // namespace lightlab::app

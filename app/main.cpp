@@ -1,0 +1,41 @@
+// lightlab: the OpenGL fixed-function lighting model, demonstrated and verified.
+#include "common.h"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  using namespace lightlab::app;
+  CLI::App app{
+      "lightlab: genuine OpenGL fixed-function lighting (OSMesa) against a CPU reimplementation "
+      "of GL 2.1 §2.14.1, pixel by pixel.\nScenes are TOML files or built-in gallery names "
+      "(lightlab gallery --list)."};
+  app.set_version_flag("--version", versionString());
+  app.require_subcommand(1);
+  app.fallthrough();
+
+  std::vector<std::pair<CLI::App*, Runner>> commands;
+  auto add = [&](const char* name, const char* description, Runner (*adder)(CLI::App&)) {
+    CLI::App* sub = app.add_subcommand(name, description);
+    commands.emplace_back(sub, adder(*sub));
+  };
+  add("render", "render one image (GL or the reference) to .png (8-bit) or .exr (float)",
+      addRender);
+  add("trace", "print the genuine GL calls of a scene as a standalone C program (OSMesa)",
+      addTrace);
+  add("gallery", "render every built-in scene to PNG and EXR, with an index.html contact sheet",
+      addGallery);
+  add("check", "validate scene files without any GL", addCheck);
+  add("info", "GL renderers found, versions, backends and libraries", addInfo);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  for (auto& [sub, run] : commands)
+    if (sub->parsed()) return run();
+  return kExitBadInput;
+}

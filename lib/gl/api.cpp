@@ -1,0 +1,102 @@
+#include "gl/api.h"
+
+#include <cstdio>
+
+namespace lightlab::gl {
+
+std::string loadApi(Api& api, const ProcLoader& load, bool requireExt) {
+  std::string missing;
+  auto note = [&missing](const char* name) {
+    missing += missing.empty() ? "" : ", ";
+    missing += name;
+  };
+#define LIGHTLAB_GL_LOAD_CORE(name)                                       \
+  api.name = reinterpret_cast<decltype(api.name)>(load(#name));           \
+  if (api.name == nullptr) note(#name);
+#define LIGHTLAB_GL_LOAD_EXT(name, type)                                  \
+  api.name = reinterpret_cast<type>(load(#name));                         \
+  if (api.name == nullptr && requireExt) note(#name);
+  LIGHTLAB_GL_CORE_ENTRY_POINTS(LIGHTLAB_GL_LOAD_CORE)
+  LIGHTLAB_GL_EXT_ENTRY_POINTS(LIGHTLAB_GL_LOAD_EXT)
+#undef LIGHTLAB_GL_LOAD_CORE
+#undef LIGHTLAB_GL_LOAD_EXT
+  return missing.empty() ? std::string() : "GL entry points not found: " + missing;
+}
+
+std::string enumName(GLenum value) {
+  // Values 0 and 1 (GL_FALSE/GL_NONE/GL_POINTS, GL_TRUE/GL_LINES) and bit masks
+  // (GL_COLOR_BUFFER_BIT == GL_LIGHT0) are ambiguous: callers name those themselves.
+  switch (value) {
+#define LIGHTLAB_GL_ENUM(name) \
+  case name:                   \
+    return #name;
+    LIGHTLAB_GL_ENUM(GL_LIGHT0)
+    LIGHTLAB_GL_ENUM(GL_LIGHT1)
+    LIGHTLAB_GL_ENUM(GL_LIGHT2)
+    LIGHTLAB_GL_ENUM(GL_LIGHT3)
+    LIGHTLAB_GL_ENUM(GL_LIGHT4)
+    LIGHTLAB_GL_ENUM(GL_LIGHT5)
+    LIGHTLAB_GL_ENUM(GL_LIGHT6)
+    LIGHTLAB_GL_ENUM(GL_LIGHT7)
+    LIGHTLAB_GL_ENUM(GL_LIGHTING)
+    LIGHTLAB_GL_ENUM(GL_AMBIENT)
+    LIGHTLAB_GL_ENUM(GL_DIFFUSE)
+    LIGHTLAB_GL_ENUM(GL_SPECULAR)
+    LIGHTLAB_GL_ENUM(GL_POSITION)
+    LIGHTLAB_GL_ENUM(GL_SPOT_DIRECTION)
+    LIGHTLAB_GL_ENUM(GL_SPOT_EXPONENT)
+    LIGHTLAB_GL_ENUM(GL_SPOT_CUTOFF)
+    LIGHTLAB_GL_ENUM(GL_CONSTANT_ATTENUATION)
+    LIGHTLAB_GL_ENUM(GL_LINEAR_ATTENUATION)
+    LIGHTLAB_GL_ENUM(GL_QUADRATIC_ATTENUATION)
+    LIGHTLAB_GL_ENUM(GL_EMISSION)
+    LIGHTLAB_GL_ENUM(GL_SHININESS)
+    LIGHTLAB_GL_ENUM(GL_FRONT)
+    LIGHTLAB_GL_ENUM(GL_BACK)
+    LIGHTLAB_GL_ENUM(GL_FRONT_AND_BACK)
+    LIGHTLAB_GL_ENUM(GL_LIGHT_MODEL_AMBIENT)
+    LIGHTLAB_GL_ENUM(GL_LIGHT_MODEL_LOCAL_VIEWER)
+    LIGHTLAB_GL_ENUM(GL_LIGHT_MODEL_TWO_SIDE)
+    LIGHTLAB_GL_ENUM(GL_LIGHT_MODEL_COLOR_CONTROL)
+    LIGHTLAB_GL_ENUM(GL_SINGLE_COLOR)
+    LIGHTLAB_GL_ENUM(GL_SEPARATE_SPECULAR_COLOR)
+    LIGHTLAB_GL_ENUM(GL_FLAT)
+    LIGHTLAB_GL_ENUM(GL_SMOOTH)
+    LIGHTLAB_GL_ENUM(GL_NORMALIZE)
+    LIGHTLAB_GL_ENUM(GL_RESCALE_NORMAL)
+    LIGHTLAB_GL_ENUM(GL_DITHER)
+    LIGHTLAB_GL_ENUM(GL_DEPTH_TEST)
+    LIGHTLAB_GL_ENUM(GL_CULL_FACE)
+    LIGHTLAB_GL_ENUM(GL_MODELVIEW)
+    LIGHTLAB_GL_ENUM(GL_PROJECTION)
+    LIGHTLAB_GL_ENUM(GL_VERTEX_ARRAY)
+    LIGHTLAB_GL_ENUM(GL_NORMAL_ARRAY)
+    LIGHTLAB_GL_ENUM(GL_FLOAT)
+    LIGHTLAB_GL_ENUM(GL_UNSIGNED_INT)
+    LIGHTLAB_GL_ENUM(GL_UNSIGNED_BYTE)
+    LIGHTLAB_GL_ENUM(GL_TRIANGLES)
+    LIGHTLAB_GL_ENUM(GL_LESS)
+    LIGHTLAB_GL_ENUM(GL_LEQUAL)
+    LIGHTLAB_GL_ENUM(GL_CCW)
+    LIGHTLAB_GL_ENUM(GL_CW)
+    LIGHTLAB_GL_ENUM(GL_RGBA)
+    LIGHTLAB_GL_ENUM(GL_FEEDBACK)
+    LIGHTLAB_GL_ENUM(GL_RENDER)
+    LIGHTLAB_GL_ENUM(GL_3D_COLOR)
+    LIGHTLAB_GL_ENUM(GL_INVALID_ENUM)
+    LIGHTLAB_GL_ENUM(GL_INVALID_VALUE)
+    LIGHTLAB_GL_ENUM(GL_INVALID_OPERATION)
+    LIGHTLAB_GL_ENUM(GL_STACK_OVERFLOW)
+    LIGHTLAB_GL_ENUM(GL_STACK_UNDERFLOW)
+    LIGHTLAB_GL_ENUM(GL_OUT_OF_MEMORY)
+    LIGHTLAB_GL_ENUM(GL_INVALID_FRAMEBUFFER_OPERATION)
+#undef LIGHTLAB_GL_ENUM
+    default:
+      break;
+  }
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "0x%04X", static_cast<unsigned>(value));
+  return hex;
+}
+
+}  // namespace lightlab::gl

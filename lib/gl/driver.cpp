@@ -1,0 +1,507 @@
+// Genuine fixed-function GL for a prepared scene, issuing only the state that differs from
+// what the context holds (GL's initial state, Table 2.10 of the GL 2.1 specification, on the
+// first draw).
+#include "gl/driver.h"
+
+#include "gl/api.h"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <array>
+#include <cstring>
+#include <optional>
+
+namespace lightlab::gl {
+
+namespace {
+
+// Bitwise equality: the state GL holds is the exact floats it was given (-0 and +0 differ,
+// as they may in GL's arithmetic).
+template <class T>
+bool same(const T& a, const T& b) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+// A light position or spot direction as GL stores it: the value given, transformed by the
+// modelview current at the call (§2.14.1). Two calls with the same value and matrix leave
+// the same state.
+template <class V>
+struct Placed {
+  V value;
+  glm::mat4 modelview{1.0f};
+};
+
+struct LightState {
+  bool enabled = false;
+  glm::vec4 ambient{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec4 diffuse{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec4 specular{0.0f, 0.0f, 0.0f, 1.0f};
+  Placed<glm::vec4> position{{0.0f, 0.0f, 1.0f, 0.0f}};
+  Placed<glm::vec3> spotDirection{{0.0f, 0.0f, -1.0f}};
+  float spotExponent = 0.0f;
+  float spotCutoff = 180.0f;
+  glm::vec3 attenuation{1.0f, 0.0f, 0.0f};
+};
+
+LightState initialLight(int index) {
+  LightState light;
+  if (index == 0) light.diffuse = light.specular = glm::vec4(1.0f);  // Table 2.10
+  return light;
+}
+
+const char* const kLightNames[scene::kMaxLights] = {"GL_LIGHT0", "GL_LIGHT1", "GL_LIGHT2",
+                                                    "GL_LIGHT3", "GL_LIGHT4", "GL_LIGHT5",
+                                                    "GL_LIGHT6", "GL_LIGHT7"};
+
+}  // namespace
+
+// What the context holds, as far as the Driver has set it; GL's initial state at first.
+struct DriverState {
+  bool initial = true;  // nothing issued yet in this context
+  std::array<GLint, 4> viewport{};
+  glm::vec4 clearColor{0.0f};
+  bool dither = true;
+  bool depthTest = false;
+  bool lighting = false;
+  bool normalize = false;
+  bool rescaleNormal = false;
+  GLenum matrixMode = GL_MODELVIEW;
+  glm::mat4 projection{1.0f};
+  glm::mat4 modelview{1.0f};
+  std::array<LightState, scene::kMaxLights> lights{};
+  scene::Material front;  // scene::Material's defaults are GL's (Table 2.10)
+  scene::Material back;
+  glm::vec4 modelAmbient{0.2f, 0.2f, 0.2f, 1.0f};
+  bool localViewer = false;
+  bool twoSide = false;
+  bool separateSpecular = false;
+  GLenum shadeModel = GL_SMOOTH;
+  bool vertexArray = false;
+  bool normalArray = false;
+  const void* vertexPointer = nullptr;
+  const void* normalPointer = nullptr;
+
+  explicit DriverState(int width, int height) : viewport{0, 0, width, height} {
+    for (int i = 0; i < scene::kMaxLights; ++i) lights[i] = initialLight(i);
+  }
+};
+
+namespace {
+
+EnumArg e(GLenum value) { return {value, enumName(value)}; }
+EnumArg boolean(bool value) { return {GLenum(value ? GL_TRUE : GL_FALSE), value ? "GL_TRUE" : "GL_FALSE"}; }
+std::vector<float> floats(const float* v, int n) { return std::vector<float>(v, v + n); }
+
+// Issues GL calls through the entry-point table, records each, checks glGetError after each.
+class Gl {
+ public:
+  Gl(const Api& api, CallTrace& trace, std::string& error)
+      : api_(api), trace_(trace), error_(error) {}
+
+  bool ok() const { return error_.empty(); }
+
+  void viewport(GLint x, GLint y, GLsizei w, GLsizei h) {
+    issue({"glViewport", {std::int64_t(x), std::int64_t(y), std::int64_t(w), std::int64_t(h)}},
+          [&] { api_.glViewport(x, y, w, h); });
+  }
+  void clearColor(const glm::vec4& c) {
+    issue({"glClearColor", {double(c.r), double(c.g), double(c.b), double(c.a)}},
+          [&] { api_.glClearColor(c.r, c.g, c.b, c.a); });
+  }
+  void clearColorAndDepth() {
+    const GLbitfield mask = GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT;
+    issue({"glClear", {EnumArg{mask, "GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT"}}},
+          [&] { api_.glClear(mask); });
+  }
+  void enable(GLenum cap, bool on, const std::string& name) {
+    issue({on ? "glEnable" : "glDisable", {EnumArg{cap, name}}},
+          [&] { on ? api_.glEnable(cap) : api_.glDisable(cap); });
+  }
+  void enable(GLenum cap, bool on) { enable(cap, on, enumName(cap)); }
+  void clientState(GLenum array, bool on) {
+    issue({on ? "glEnableClientState" : "glDisableClientState", {e(array)}},
+          [&] { on ? api_.glEnableClientState(array) : api_.glDisableClientState(array); });
+  }
+  void matrixMode(GLenum mode) {
+    issue({"glMatrixMode", {e(mode)}}, [&] { api_.glMatrixMode(mode); });
+  }
+  void loadMatrix(const glm::mat4& m) {
+    const float* v = glm::value_ptr(m);  // column-major, as glLoadMatrixf reads it
+    issue({"glLoadMatrixf", {floats(v, 16)}}, [&] { api_.glLoadMatrixf(v); });
+  }
+  void loadIdentity() {
+    issue({"glLoadIdentity", {}}, [&] { api_.glLoadIdentity(); });
+  }
+  void lightfv(int light, GLenum pname, const float* v, int n) {
+    issue({"glLightfv", {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname),
+                         floats(v, n)}},
+          [&] { api_.glLightfv(GL_LIGHT0 + light, pname, v); });
+  }
+  void lightf(int light, GLenum pname, float v) {
+    issue({"glLightf", {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname),
+                        double(v)}},
+          [&] { api_.glLightf(GL_LIGHT0 + light, pname, v); });
+  }
+  void materialfv(GLenum face, GLenum pname, const glm::vec4& c) {
+    const float* v = glm::value_ptr(c);
+    issue({"glMaterialfv", {e(face), e(pname), floats(v, 4)}},
+          [&] { api_.glMaterialfv(face, pname, v); });
+  }
+  void materialf(GLenum face, GLenum pname, float v) {
+    issue({"glMaterialf", {e(face), e(pname), double(v)}},
+          [&] { api_.glMaterialf(face, pname, v); });
+  }
+  void lightModelfv(GLenum pname, const glm::vec4& c) {
+    const float* v = glm::value_ptr(c);
+    issue({"glLightModelfv", {e(pname), floats(v, 4)}}, [&] { api_.glLightModelfv(pname, v); });
+  }
+  void lightModeli(GLenum pname, EnumArg value) {
+    issue({"glLightModeli", {e(pname), value}},
+          [&] { api_.glLightModeli(pname, GLint(value.value)); });
+  }
+  void shadeModel(GLenum mode) {
+    issue({"glShadeModel", {e(mode)}}, [&] { api_.glShadeModel(mode); });
+  }
+  void vertexPointer(const float* data, const std::string& block) {
+    issue({"glVertexPointer", {std::int64_t(3), e(GL_FLOAT), std::int64_t(0), DataRef{block}}},
+          [&] { api_.glVertexPointer(3, GL_FLOAT, 0, data); });
+  }
+  void normalPointer(const float* data, const std::string& block) {
+    issue({"glNormalPointer", {e(GL_FLOAT), std::int64_t(0), DataRef{block}}},
+          [&] { api_.glNormalPointer(GL_FLOAT, 0, data); });
+  }
+  void drawTriangles(const std::uint32_t* indices, std::size_t count, const std::string& block) {
+    issue({"glDrawElements",
+           {e(GL_TRIANGLES), std::int64_t(count), e(GL_UNSIGNED_INT), DataRef{block}}},
+          [&] { api_.glDrawElements(GL_TRIANGLES, GLsizei(count), GL_UNSIGNED_INT, indices); });
+  }
+  void finish() {
+    issue({"glFinish", {}}, [&] { api_.glFinish(); });
+  }
+
+ private:
+  template <class F>
+  void issue(Call call, F&& f) {
+    if (!ok()) return;
+    trace_.calls.push_back(std::move(call));
+    f();
+    const GLenum error = api_.glGetError();
+    if (error != GL_NO_ERROR) error_ = trace_.calls.back().text() + ": " + enumName(error);
+  }
+
+  const Api& api_;
+  CallTrace& trace_;
+  std::string& error_;
+};
+
+// Issues one material parameter for the faces whose value differs. `backMatters`: two-sided
+// lighting is on, so the back material is used (else only the front one is: §2.14.1).
+// `issue(face, value)` returns whether GL accepted the call; only then does the state change.
+template <class V, class Issue>
+void setMaterialParameter(V& front, V& back, const V& wantFront, const V& wantBack,
+                          bool backMatters, Issue issue) {
+  const bool frontDiffers = !same(front, wantFront);
+  const bool backDiffers = backMatters && !same(back, wantBack);
+  if (frontDiffers && (!backMatters || (backDiffers && same(wantFront, wantBack)))) {
+    if (issue(GLenum(GL_FRONT_AND_BACK), wantFront)) front = back = wantFront;
+    return;
+  }
+  if (frontDiffers && issue(GLenum(GL_FRONT), wantFront)) front = wantFront;
+  if (backDiffers && issue(GLenum(GL_BACK), wantBack)) back = wantBack;
+}
+
+}  // namespace
+
+DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& prepared) {
+  DrawResult result;
+  CallTrace& trace = result.trace;
+  std::string& error = result.error;
+  const int width = backend_.width(), height = backend_.height();
+  trace.width = width;
+  trace.height = height;
+  trace.floatBuffer = backend_.format() == PixelFormat::RGBA32F;
+  trace.renderer = backend_.info().renderer;
+
+  // Inputs GL cannot be asked about.
+  if (prepared.width != width || prepared.height != height) {
+    error = "prepared for " + std::to_string(prepared.width) + "x" +
+            std::to_string(prepared.height) + ", the buffer is " + std::to_string(width) + "x" +
+            std::to_string(height);
+    return result;
+  }
+  if (scene.lights.size() > std::size_t(scene::kMaxLights)) {
+    error = std::to_string(scene.lights.size()) + " lights: GL_MAX_LIGHTS is 8 here";
+    return result;
+  }
+  if (prepared.objects.size() != scene.objects.size()) {
+    error = "prepared scene has " + std::to_string(prepared.objects.size()) + " objects, the scene " +
+            std::to_string(scene.objects.size());
+    return result;
+  }
+  const int lightCount = int(scene.lights.size());
+  // Which lights each object has on.
+  std::vector<std::array<bool, scene::kMaxLights>> objectLights(scene.objects.size());
+  std::array<bool, scene::kMaxLights> used{};
+  for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+    auto& on = objectLights[k];
+    on.fill(false);
+    if (scene.objects[k].lights) {
+      for (int i : *scene.objects[k].lights) {
+        if (i < 0 || i >= lightCount) {
+          error = "objects[" + std::to_string(k) + "].lights names light " + std::to_string(i) +
+                  ", the scene has " + std::to_string(lightCount);
+          return result;
+        }
+        on[i] = true;
+      }
+    } else {
+      for (int i = 0; i < lightCount; ++i) on[i] = true;
+    }
+    const scene::Mesh* mesh = prepared.objects[k].mesh.get();
+    if (mesh == nullptr) {
+      error = "objects[" + std::to_string(k) + "] has no mesh";
+      return result;
+    }
+    // GL would read past the arrays: a bad mesh is refused here, not found by a crash.
+    bool inRange = mesh->normals.size() == mesh->positions.size() && mesh->indices.size() % 3 == 0;
+    for (std::uint32_t index : mesh->indices) inRange = inRange && index < mesh->positions.size();
+    if (!inRange) {
+      error = "objects[" + std::to_string(k) + "]: mesh arrays inconsistent (" +
+              std::to_string(mesh->positions.size()) + " positions, " +
+              std::to_string(mesh->normals.size()) + " normals, an index out of range or not 3 a triangle)";
+      return result;
+    }
+    for (int i = 0; i < scene::kMaxLights; ++i) used[i] = used[i] || on[i];
+  }
+
+  if (!backend_.makeCurrent()) {
+    error = "cannot make the GL context current";
+    return result;
+  }
+  const Api& api = backend_.api();
+  while (api.glGetError() != GL_NO_ERROR) {
+  }  // errors left by others are not ours to report
+  if (!backend_.driverState_) backend_.driverState_ = std::make_shared<DriverState>(width, height);
+  DriverState& s = *backend_.driverState_;
+  trace.fromDefaultState = s.initial;
+  s.initial = false;
+  Gl gl(api, trace, error);
+
+  auto setEnable = [&gl](bool& state, GLenum cap, bool on) {
+    if (state == on) return;
+    gl.enable(cap, on);
+    if (gl.ok()) state = on;
+  };
+  auto setMatrixMode = [&](GLenum mode) {
+    if (s.matrixMode == mode) return;
+    gl.matrixMode(mode);
+    if (gl.ok()) s.matrixMode = mode;
+  };
+  auto setModelview = [&](const glm::mat4& m) {
+    if (same(s.modelview, m)) return;
+    setMatrixMode(GL_MODELVIEW);
+    if (same(m, glm::mat4(1.0f)))
+      gl.loadIdentity();
+    else
+      gl.loadMatrix(m);
+    if (gl.ok()) s.modelview = m;
+  };
+
+  // Frame: viewport, clear, depth test (§2.11.1, §4.2.3).
+  const std::array<GLint, 4> viewport{0, 0, width, height};
+  if (!same(s.viewport, viewport)) {
+    gl.viewport(0, 0, width, height);
+    if (gl.ok()) s.viewport = viewport;
+  }
+  // Dithering (on by default) would perturb RGBA8 results (§4.1.9).
+  setEnable(s.dither, GL_DITHER, false);
+  if (!same(s.clearColor, scene.image.background)) {
+    gl.clearColor(scene.image.background);
+    if (gl.ok()) s.clearColor = scene.image.background;
+  }
+  gl.clearColorAndDepth();
+  setEnable(s.depthTest, GL_DEPTH_TEST, true);
+
+  // Lighting model (§2.14.1, Table 2.11).
+  setEnable(s.lighting, GL_LIGHTING, true);
+  if (!same(s.modelAmbient, scene.model.ambient)) {
+    gl.lightModelfv(GL_LIGHT_MODEL_AMBIENT, scene.model.ambient);
+    if (gl.ok()) s.modelAmbient = scene.model.ambient;
+  }
+  if (s.localViewer != scene.model.localViewer) {
+    gl.lightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, boolean(scene.model.localViewer));
+    if (gl.ok()) s.localViewer = scene.model.localViewer;
+  }
+  if (s.twoSide != scene.model.twoSide) {
+    gl.lightModeli(GL_LIGHT_MODEL_TWO_SIDE, boolean(scene.model.twoSide));
+    if (gl.ok()) s.twoSide = scene.model.twoSide;
+  }
+  const bool separate = scene.model.colorControl == scene::ColorControl::SeparateSpecular;
+  if (s.separateSpecular != separate) {
+    gl.lightModeli(GL_LIGHT_MODEL_COLOR_CONTROL,
+                   e(separate ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR));
+    if (gl.ok()) s.separateSpecular = separate;
+  }
+  // Phong shading is GL's equation at probe points (elsewhere); its triangles are smooth.
+  const GLenum shade = scene.render.shade == scene::Shade::Flat ? GL_FLAT : GL_SMOOTH;
+  if (s.shadeModel != shade) {
+    gl.shadeModel(shade);
+    if (gl.ok()) s.shadeModel = shade;
+  }
+  setEnable(s.normalize, GL_NORMALIZE, scene.render.normalize == scene::NormalMode::Normalize);
+  setEnable(s.rescaleNormal, GL_RESCALE_NORMAL,
+            scene.render.normalize == scene::NormalMode::Rescale);
+
+  // Projection: the float matrix scene::prepare computed, loaded whole.
+  if (!same(s.projection, prepared.clipFromEye)) {
+    setMatrixMode(GL_PROJECTION);
+    gl.loadMatrix(prepared.clipFromEye);
+    if (gl.ok()) s.projection = prepared.clipFromEye;
+  }
+  setMatrixMode(GL_MODELVIEW);
+
+  // Lights: colours, then positions and spot directions under the modelview of their space
+  // (identity for eye space, eyeFromWorld for world space). Lights no object uses are left
+  // alone; spot parameters only matter for a spot (cutoff != 180), attenuation only for a
+  // positional light (§2.14.1).
+  const glm::mat4 identity(1.0f);
+  for (int i = 0; i < lightCount && gl.ok(); ++i) {
+    if (!used[i]) continue;
+    const scene::Light& want = scene.lights[i];
+    LightState& have = s.lights[i];
+    const std::pair<glm::vec4*, std::pair<GLenum, const glm::vec4*>> colours[] = {
+        {&have.ambient, {GL_AMBIENT, &want.ambient}},
+        {&have.diffuse, {GL_DIFFUSE, &want.diffuse}},
+        {&have.specular, {GL_SPECULAR, &want.specular}}};
+    for (const auto& [state, wanted] : colours) {
+      if (same(*state, *wanted.second)) continue;
+      gl.lightfv(i, wanted.first, glm::value_ptr(*wanted.second), 4);
+      if (gl.ok()) *state = *wanted.second;
+    }
+    if (want.isSpot()) {
+      if (!same(have.spotExponent, want.spotExponent)) {
+        gl.lightf(i, GL_SPOT_EXPONENT, want.spotExponent);
+        if (gl.ok()) have.spotExponent = want.spotExponent;
+      }
+    }
+    if (!same(have.spotCutoff, want.spotCutoff)) {
+      gl.lightf(i, GL_SPOT_CUTOFF, want.spotCutoff);
+      if (gl.ok()) have.spotCutoff = want.spotCutoff;
+    }
+    if (!want.isDirectional()) {
+      const GLenum names[3] = {GL_CONSTANT_ATTENUATION, GL_LINEAR_ATTENUATION,
+                               GL_QUADRATIC_ATTENUATION};
+      for (int k = 0; k < 3; ++k) {
+        if (same(have.attenuation[k], want.attenuation[k])) continue;
+        gl.lightf(i, names[k], want.attenuation[k]);
+        if (gl.ok()) have.attenuation[k] = want.attenuation[k];
+      }
+    }
+  }
+  // Positions: the lights placed under the modelview GL holds now go first, so that a frame
+  // drawn after another loads each matrix at most once.
+  auto placeLights = [&](bool underCurrent) {
+    for (int i = 0; i < lightCount && gl.ok(); ++i) {
+      if (!used[i]) continue;
+      const scene::Light& want = scene.lights[i];
+      LightState& have = s.lights[i];
+      const glm::mat4& m = want.space == scene::LightSpace::World ? prepared.eyeFromWorld : identity;
+      if (same(m, s.modelview) != underCurrent) continue;
+      const Placed<glm::vec4> position{want.position, m};
+      if (!same(have.position, position)) {
+        setModelview(m);
+        gl.lightfv(i, GL_POSITION, glm::value_ptr(want.position), 4);
+        if (gl.ok()) have.position = position;
+      }
+      if (want.isSpot()) {
+        const Placed<glm::vec3> direction{want.spotDirection, m};
+        if (!same(have.spotDirection, direction)) {
+          setModelview(m);
+          gl.lightfv(i, GL_SPOT_DIRECTION, glm::value_ptr(want.spotDirection), 3);
+          if (gl.ok()) have.spotDirection = direction;
+        }
+      }
+    }
+  };
+  placeLights(true);
+  placeLights(false);
+
+  // Objects: lights on, material, modelview, arrays, triangles.
+  auto setClientState = [&gl](bool& state, GLenum array) {
+    if (state) return;
+    gl.clientState(array, true);
+    if (gl.ok()) state = true;
+  };
+  std::vector<const scene::Mesh*> blockMeshes;  // meshes whose data this trace holds
+  auto blockName = [&](const char* what, const scene::Mesh* mesh) {
+    std::size_t k = 0;
+    while (k < blockMeshes.size() && blockMeshes[k] != mesh) ++k;
+    return what + std::to_string(k);
+  };
+  auto addBlocks = [&](const scene::Mesh* mesh) {
+    for (const scene::Mesh* m : blockMeshes)
+      if (m == mesh) return;
+    const std::string n = std::to_string(blockMeshes.size());
+    blockMeshes.push_back(mesh);
+    const float* p = glm::value_ptr(mesh->positions.front());
+    const float* q = glm::value_ptr(mesh->normals.front());
+    trace.blocks.push_back({"positions" + n, {p, p + 3 * mesh->positions.size()}, {}});
+    trace.blocks.push_back({"normals" + n, {q, q + 3 * mesh->normals.size()}, {}});
+    trace.blocks.push_back({"indices" + n, {}, mesh->indices});
+  };
+  for (std::size_t k = 0; k < scene.objects.size() && gl.ok(); ++k) {
+    const scene::Object& object = scene.objects[k];
+    const scene::PreparedObject& placed = prepared.objects[k];
+    const scene::Mesh& mesh = *placed.mesh;
+
+    for (int i = 0; i < scene::kMaxLights && gl.ok(); ++i) {
+      if (s.lights[i].enabled == objectLights[k][i]) continue;
+      gl.enable(GL_LIGHT0 + i, objectLights[k][i], kLightNames[i]);
+      if (gl.ok()) s.lights[i].enabled = objectLights[k][i];
+    }
+
+    const scene::Material& front = object.front;
+    const scene::Material& back = object.back ? *object.back : object.front;
+    const bool backMatters = scene.model.twoSide;
+    const std::pair<GLenum, glm::vec4 scene::Material::*> colours[] = {
+        {GL_AMBIENT, &scene::Material::ambient},
+        {GL_DIFFUSE, &scene::Material::diffuse},
+        {GL_SPECULAR, &scene::Material::specular},
+        {GL_EMISSION, &scene::Material::emission}};
+    for (const auto& [pname, member] : colours) {
+      setMaterialParameter(s.front.*member, s.back.*member, front.*member, back.*member,
+                           backMatters, [&](GLenum face, const glm::vec4& v) {
+                             gl.materialfv(face, pname, v);
+                             return gl.ok();
+                           });
+    }
+    setMaterialParameter(s.front.shininess, s.back.shininess, front.shininess, back.shininess,
+                         backMatters, [&](GLenum face, float v) {
+                           gl.materialf(face, GL_SHININESS, v);
+                           return gl.ok();
+                         });
+    if (!gl.ok()) break;
+
+    setModelview(placed.eyeFromObject);
+    if (mesh.indices.empty() || mesh.positions.empty()) continue;
+    setClientState(s.vertexArray, GL_VERTEX_ARRAY);
+    setClientState(s.normalArray, GL_NORMAL_ARRAY);
+    const float* positions = glm::value_ptr(mesh.positions.front());
+    const float* normals = glm::value_ptr(mesh.normals.front());
+    addBlocks(&mesh);
+    if (s.vertexPointer != positions) {
+      gl.vertexPointer(positions, blockName("positions", &mesh));
+      if (gl.ok()) s.vertexPointer = positions;
+    }
+    if (s.normalPointer != normals) {
+      gl.normalPointer(normals, blockName("normals", &mesh));
+      if (gl.ok()) s.normalPointer = normals;
+    }
+    gl.drawTriangles(mesh.indices.data(), mesh.indices.size(), blockName("indices", &mesh));
+  }
+  gl.finish();
+  return result;
+}
+
+}  // namespace lightlab::gl

@@ -1,0 +1,165 @@
+// Scene value types: what a scene file says, with GL's defaults where a key is absent
+// (OpenGL 2.1 specification, Table 2.10 / 6.x state tables).
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lightlab::scene {
+
+inline constexpr int kMaxLights = 8;  // GL_MAX_LIGHTS is at least 8 (§2.14.1); lightlab uses 8
+
+struct ImageSettings {
+  int width = 512;
+  int height = 512;
+  glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};
+};
+
+enum class Projection { Perspective, Ortho };
+
+struct Camera {
+  Projection projection = Projection::Perspective;
+  glm::vec3 eye{0.0f, 0.0f, 5.0f};
+  glm::vec3 center{0.0f, 0.0f, 0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fovY = 45.0f;                           // degrees, vertical (perspective)
+  glm::vec4 ortho{-3.0f, 3.0f, -3.0f, 3.0f};    // left, right, bottom, top (ortho)
+  float zNear = 0.1f;
+  float zFar = 100.0f;
+};
+
+enum class ColorControl { Single, SeparateSpecular };
+
+// glLightModel state; defaults of Table 6.? (GL 2.1): ambient (0.2,0.2,0.2,1).
+struct LightModel {
+  glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1.0f};
+  bool localViewer = false;
+  bool twoSide = false;
+  ColorControl colorControl = ColorControl::Single;
+};
+
+enum class Shade { Flat, Smooth, Phong };  // Phong: reference, or GL through probe points
+enum class NormalMode { None, Rescale, Normalize };
+enum class Target { GL, Reference };  // Reference: GL's ranges lifted; GL refuses the scene
+
+struct RenderSettings {
+  Shade shade = Shade::Smooth;
+  NormalMode normalize = NormalMode::None;
+  Target target = Target::GL;
+};
+
+enum class LightSpace { Eye, World };
+
+struct Light {
+  glm::vec4 position{0.0f, 0.0f, 1.0f, 0.0f};  // homogeneous; w = 0: directional
+  LightSpace space = LightSpace::Eye;           // World: glLightfv after the view matrix
+  glm::vec4 ambient{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec4 diffuse{0.0f, 0.0f, 0.0f, 1.0f};   // light 0: (1,1,1,1), set by defaultLight(0)
+  glm::vec4 specular{0.0f, 0.0f, 0.0f, 1.0f};  // likewise
+  glm::vec3 spotDirection{0.0f, 0.0f, -1.0f};
+  float spotExponent = 0.0f;
+  float spotCutoff = 180.0f;                 // 180: no spot (§2.14.1)
+  glm::vec3 attenuation{1.0f, 0.0f, 0.0f};   // k0, k1, k2
+
+  bool isDirectional() const { return position.w == 0.0f; }
+  bool isSpot() const { return spotCutoff != 180.0f; }
+  bool isAttenuated() const {
+    return !isDirectional() && attenuation != glm::vec3(1.0f, 0.0f, 0.0f);
+  }
+};
+
+// GL's initial state for GL_LIGHTi (Table 2.10): only light 0 has white diffuse and specular.
+Light defaultLight(int index);
+
+// glMaterial state, GL defaults (Table 2.10).
+struct Material {
+  glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1.0f};
+  glm::vec4 diffuse{0.8f, 0.8f, 0.8f, 1.0f};
+  glm::vec4 specular{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec4 emission{0.0f, 0.0f, 0.0f, 1.0f};
+  float shininess = 0.0f;
+
+  bool operator==(const Material&) const = default;
+};
+
+enum class MeshKind { Sphere, Torus, Plane, Cube, Cylinder };
+
+struct MeshSpec {
+  MeshKind kind = MeshKind::Sphere;
+  int slices = 32;  // sphere, cylinder
+  int stacks = 16;  // sphere, cylinder
+  int sides = 16;   // torus: around the tube
+  int rings = 32;   // torus: around the z axis
+  float innerRadius = 0.25f;  // torus: radius of the tube
+  float outerRadius = 1.0f;   // torus: distance from the axis to the tube's centre
+  int divisions = 1;          // plane, cube: quads per edge
+  bool capped = false;        // cylinder
+
+  bool operator==(const MeshSpec&) const = default;
+};
+
+struct Rotation {
+  float angle = 0.0f;  // degrees, glRotatef order
+  glm::vec3 axis{0.0f, 0.0f, 1.0f};
+};
+
+struct Object {
+  MeshSpec mesh;
+  glm::vec3 translate{0.0f};
+  std::optional<Rotation> rotate;
+  glm::vec3 scale{1.0f};
+  Material front;
+  std::optional<Material> back;  // absent: the front material lights back faces too
+  // Which lights are on while this object is drawn (indices into Scene::lights); absent: all.
+  std::optional<std::vector<int>> lights;
+};
+
+// What a scene needs, in the spirit of Mesa's fixed-function state key: only the bits that
+// change which terms the lighting equation has.
+struct LightKey {
+  bool enabled = false;
+  bool positional = false;  // w != 0: per-vertex VP, distance
+  bool spot = false;        // cutoff != 180
+  bool attenuated = false;  // positional and attenuation != (1,0,0)
+  bool operator==(const LightKey&) const = default;
+};
+
+struct LightingKey {
+  std::array<LightKey, kMaxLights> lights{};
+  int lightCount = 0;  // lights enabled somewhere in the scene
+  bool localViewer = false;
+  bool twoSide = false;
+  bool separateSpecular = false;
+  bool normalize = false;
+  bool rescale = false;
+  bool specular = false;  // some material's and some light's specular are both non-zero
+  bool operator==(const LightingKey&) const = default;
+};
+
+struct SceneInfo {
+  std::string title;    // one line
+  std::string notice;   // what the viewer should notice
+  std::string lecture;  // lecture section, e.g. "7.2"
+};
+
+struct Scene {
+  std::string name;        // file stem
+  std::string sourcePath;  // where it was loaded from (empty when built in code)
+  SceneInfo info;
+  ImageSettings image;
+  Camera camera;
+  LightModel model;
+  RenderSettings render;
+  std::vector<Light> lights;  // GL_LIGHT0 … in order
+  std::vector<Object> objects;
+
+  LightingKey key() const;  // union over the objects
+  LightingKey key(std::size_t objectIndex) const;
+};
+
+}  // namespace lightlab::scene

@@ -1,0 +1,11 @@
+# The CPU pipeline. Depends on scene and image only, never on GL.
+file(GLOB reference_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(reference_sources)
+  add_library(lightlab_reference STATIC ${reference_sources})
+  target_include_directories(lightlab_reference PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(lightlab_reference PUBLIC lightlab_scene lightlab_image Threads::Threads)
+else()
+  add_library(lightlab_reference INTERFACE)
+  target_include_directories(lightlab_reference INTERFACE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(lightlab_reference INTERFACE lightlab_scene lightlab_image)
+endif()

@@ -1,0 +1,163 @@
+// The OSMesa backend: context creation, the driver check, buffer orientation and readback.
+#include "gl/backend.h"
+#include "gl/driver.h"
+#include "image/image.h"
+#include "scene/prepared.h"
+#include "scene/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace lightlab::gl {
+namespace {
+
+// The Gallium driver OSMesa gives this process (it reads GALLIUM_DRIVER once).
+std::string processDriver() {
+  const char* name = std::getenv("GALLIUM_DRIVER");
+  return name && *name ? name : "llvmpipe";
+}
+
+std::unique_ptr<Backend> makeBackend(PixelFormat format, int width, int height) {
+  BackendOptions options;
+  options.driver = processDriver();
+  options.width = width;
+  options.height = height;
+  options.format = format;
+  BackendResult made = createBackend(options);
+  EXPECT_TRUE(made.backend) << made.error;
+  return std::move(made.backend);
+}
+
+// A unit plane facing the viewer, lit head-on by light 0, under ortho [-4, 4]²: it covers
+// the quarter of the image given by `translate`.
+scene::Scene planeScene(int width, int height, glm::vec3 translate) {
+  scene::Scene s;
+  s.image.width = width;
+  s.image.height = height;
+  s.camera.projection = scene::Projection::Ortho;
+  s.camera.ortho = {-4.0f, 4.0f, -4.0f, 4.0f};
+  s.lights = {scene::defaultLight(0)};
+  scene::Object plane;
+  plane.mesh.kind = scene::MeshKind::Plane;
+  plane.translate = translate;
+  s.objects = {plane};
+  return s;
+}
+
+TEST(GlBackend, RendererNamesTheRequestedDriver) {
+  auto backend = makeBackend(PixelFormat::RGBA32F, 8, 8);
+  ASSERT_TRUE(backend);
+  const ContextInfo info = backend->info();
+  EXPECT_EQ(info.renderer.rfind(processDriver(), 0), 0u) << info.renderer;
+  EXPECT_EQ(info.backend, "osmesa");
+  EXPECT_NE(info.version.find("Mesa"), std::string::npos) << info.version;
+  EXPECT_EQ(backend->width(), 8);
+  EXPECT_EQ(backend->height(), 8);
+  EXPECT_EQ(backend->format(), PixelFormat::RGBA32F);
+}
+
+TEST(GlBackend, TheOtherDriverIsRefusedWithTheReason) {
+  // OSMesa picks its Gallium driver once per process: asking for the other one must fail
+  // with a message that says so, not render with the wrong driver.
+  auto first = makeBackend(PixelFormat::RGBA32F, 8, 8);
+  ASSERT_TRUE(first);
+  BackendOptions options;
+  options.driver = processDriver() == "softpipe" ? "llvmpipe" : "softpipe";
+  options.width = options.height = 8;
+  BackendResult made = createBackend(options);
+  EXPECT_FALSE(made.backend);
+  EXPECT_NE(made.error.find("asked for " + options.driver + ", got " + processDriver()),
+            std::string::npos)
+      << made.error;
+  EXPECT_NE(made.error.find("GALLIUM_DRIVER once per process"), std::string::npos) << made.error;
+}
+
+TEST(GlBackend, BadOptionsAreErrors) {
+  BackendOptions egl;
+  egl.kind = BackendKind::Egl;
+  BackendResult made = createBackend(egl);
+  EXPECT_FALSE(made.backend);
+  EXPECT_NE(made.error.find("not built yet"), std::string::npos) << made.error;
+
+  BackendOptions unknown;
+  unknown.driver = "zink";
+  made = createBackend(unknown);
+  EXPECT_FALSE(made.backend);
+  EXPECT_NE(made.error.find("zink"), std::string::npos) << made.error;
+
+  BackendOptions empty;
+  empty.driver = processDriver();
+  empty.width = 0;
+  made = createBackend(empty);
+  EXPECT_FALSE(made.backend);
+  EXPECT_NE(made.error.find("0x512"), std::string::npos) << made.error;
+}
+
+// readPixels returns row 0 at the top: a plane translated to +y (up in GL's window
+// coordinates) lands in the first rows. Measured orientation of OSMesa's buffer: with the
+// default OSMESA_Y_UP = 1 the buffer holds the bottom row first; the backend sets it to 0.
+TEST(GlBackend, RowZeroIsTheTopRow) {
+  for (PixelFormat format : {PixelFormat::RGBA32F, PixelFormat::RGBA8}) {
+    const int w = 16, h = 8;
+    auto backend = makeBackend(format, w, h);
+    ASSERT_TRUE(backend);
+    EXPECT_TRUE(backend->yDown());  // OSMesa's buffer is a window-system buffer
+    // Plane [1, 3] × [1, 3] in a [-4, 4]² view: x pixels 10..13, y rows 1..2 from the top.
+    const scene::Scene s = planeScene(w, h, {2.0f, 2.0f, 0.0f});
+    Driver driver(*backend);
+    DrawResult drawn = driver.draw(s, scene::prepare(s));
+    ASSERT_TRUE(drawn.ok()) << drawn.error;
+    std::vector<float> rgba(std::size_t(w) * h * 4);
+    backend->readPixels(rgba.data());
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        // pixel centres (x + 0.5, y + 0.5) from the top-left; the plane covers centres
+        // strictly inside: x in [10, 13], y in [1, 2] (8 pixels per 4 units)
+        const bool inside = x >= 10 && x <= 13 && y >= 1 && y <= 2;
+        const float red = rgba[(std::size_t(y) * w + x) * 4];
+        EXPECT_EQ(red > 0.5f, inside) << "pixel (" << x << ", " << y << ") red " << red;
+      }
+    }
+  }
+}
+
+// readPixels of an RGBA8 buffer is bytes / 255; readPixels8 of a float buffer is
+// image::quantize of its floats.
+TEST(GlBackend, ReadbackConversions) {
+  const int w = 8, h = 8;
+  scene::Scene s = planeScene(w, h, {0.0f, 0.0f, 0.0f});
+  s.camera.ortho = {-1.5f, 1.5f, -1.5f, 1.5f};
+  s.objects[0].front.diffuse = {0.3f, 0.55f, 0.7f, 1.0f};
+
+  auto byteBackend = makeBackend(PixelFormat::RGBA8, w, h);
+  ASSERT_TRUE(byteBackend);
+  ASSERT_TRUE(Driver(*byteBackend).draw(s, scene::prepare(s)).ok());
+  std::vector<unsigned char> bytes(std::size_t(w) * h * 4);
+  std::vector<float> asFloat(bytes.size());
+  byteBackend->readPixels8(bytes.data());
+  byteBackend->readPixels(asFloat.data());
+  for (std::size_t i = 0; i < bytes.size(); ++i) EXPECT_EQ(asFloat[i], float(bytes[i]) / 255.0f);
+
+  auto floatBackend = makeBackend(PixelFormat::RGBA32F, w, h);
+  ASSERT_TRUE(floatBackend);
+  ASSERT_TRUE(Driver(*floatBackend).draw(s, scene::prepare(s)).ok());
+  image::Image img(w, h);
+  floatBackend->readPixels(img.pixels.data());
+  const image::Image8 expected = image::quantize(img);
+  std::vector<unsigned char> quantized(bytes.size());
+  floatBackend->readPixels8(quantized.data());
+  EXPECT_EQ(quantized, expected.pixels);
+  // The centre shows material diffuse · light diffuse 1 · (n·L = 1) + model ambient 0.2 ·
+  // material ambient 0.2 (§2.14.1). Tolerance: under ten rounded float operations on values
+  // below 1, γ(10) ≈ 6e-7 < 1e-6.
+  const float* centre = img.at(4, 4);
+  EXPECT_NEAR(centre[0], 0.3 + 0.04, 1e-6);
+  EXPECT_NEAR(centre[1], 0.55 + 0.04, 1e-6);
+  EXPECT_NEAR(centre[2], 0.7 + 0.04, 1e-6);
+}
+
+}  // namespace
+}  // namespace lightlab::gl

@@ -1,0 +1,11 @@
+# One executable per <thing>_test.cpp, discovered by CTest.
+file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src IN LISTS unit_tests)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE lightlab_scene lightlab_image lightlab_reference
+    lightlab_compare GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    LIGHTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LIGHTLAB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
