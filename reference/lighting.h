@@ -29,6 +29,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace lightlab::reference {
@@ -69,7 +71,7 @@ struct ScalarOps {
     return y == T(0) ? T(1) : pow(x, y);
   }
   static T maxZero(T x) { return x > T(0) ? x : T(0); }  // the ⊙ operator: max(dot, 0)
-  // [0, 1] clamp of the vertex colour (§2.13.1? no: §2.14.6 "Color clamping"); −0 and NaN → +0.
+  // The [0, 1] clamp of the lit colours (§2.14.6, Clamping or Masking); −0 and NaN give +0.
   static T clampUnit(T x) { return x > T(0) ? (x < T(1) ? x : T(1)) : T(0); }
   static T ifPositive(T x, T a) { return x > T(0) ? a : T(0); }          // f_i switch
   static T ifAtLeast(T x, T c, T a) { return x >= c ? a : T(0); }        // spot cone test
@@ -186,6 +188,7 @@ struct CompiledLight {
     lighting_detail::V3<T> ambient, diffuse, specular;  // a_cli·a_cm, d_cli·d_cm, s_cli·s_cm
   };
   std::array<Products, 2> side;  // front, back
+  std::array<bool, 2> hasSpecular{};  // the specular product is non-zero (front, back)
 };
 
 template <class T>
@@ -447,6 +450,378 @@ template <class M = FloatRounding>
 LitColor<Bounded<M>> errorBound(const LightingSetup<Bounded<M>>& setup, const glm::vec4& eyePos,
                                 const glm::vec3& eyeNormal, bool backFace);
 
-}  // namespace lightlab::reference
+// ---------------------------------------------------------------------------------------------
+// Implementation.
 
-#include "reference/lighting_impl.h"
+namespace lighting_detail {
+
+// spot_i (§2.14.1, p. 63): (P_pliV ⊙ ŝ_dli)^s_rli inside the cone (P_pliV ⊙ ŝ_dli ≥ cos c_rli),
+// 0 outside. Mesa (calculate_light_attenuation): DP3(−VP, ŝ), SLT(cos, ·), ABS, POW, MUL; the
+// spec's ≥ is kept here where Mesa tests > (they differ only exactly on the cone's edge).
+template <class T>
+T spotFactor(const V3<T>& vp, const CompiledLight<T>& light) {
+  using Ops = ScalarOps<T>;
+  const T d = dotGpu(neg(vp), light.spotDirection);
+  return Ops::ifAtLeast(d, light.cosCutoff, Ops::pow(Ops::maxZero(d), light.spotExponent));
+}
+
+}  // namespace lighting_detail
+
+template <class T>
+Lighting<T>::Lighting(const LightingSetup<T>& setup) : key_(setup.key) {
+  using namespace lighting_detail;
+  using Ops = ScalarOps<T>;
+  if (setup.lights.size() > scene::kMaxLights)
+    throw std::invalid_argument("lighting: more than 8 lights");
+  count_ = setup.lights.size();
+  std::array<scene::LightKey, scene::kMaxLights> keys{};
+  std::size_t enabled = 0;
+  for (const scene::LightKey& k : setup.key.lights)
+    if (k.enabled) keys[enabled++] = k;
+  if (enabled != count_)
+    throw std::invalid_argument("lighting: the key enables " + std::to_string(enabled) +
+                                " lights, the setup has " + std::to_string(count_));
+
+  for (int s = 0; s < 2; ++s) {
+    const MaterialT<T>& m = s == 0 ? setup.front : setup.back;
+    CompiledSide<T>& side = sides_[static_cast<std::size_t>(s)];
+    side.emission = rgb(m.emission);                                // e_cm
+    side.sceneAmbient = mul(rgb(setup.sceneAmbient), rgb(m.ambient));  // a_cm·a_cs
+    side.sceneColor = V3(side.sceneAmbient.x + side.emission.x, side.sceneAmbient.y + side.emission.y,
+                         side.sceneAmbient.z + side.emission.z);
+    side.alpha = Ops::clampUnit(m.diffuse.w);  // A = alpha of d_cm (§2.14.1, p. 63)
+    side.shininess = m.shininess;
+  }
+
+  const bool specular = key_.specular;
+  const bool localViewer = key_.localViewer && specular;  // the viewer only moves ĥ
+  for (std::size_t i = 0; i < count_; ++i) {
+    const LightEye<T>& l = setup.lights[i];
+    CompiledLight<T>& c = lights_[i];
+    c.kind = lightKind(keys[i]);
+    c.valueKind = lightKind(lightKeyOf(l));
+    if (c.kind != c.valueKind)
+      throw std::invalid_argument("lighting: light " + std::to_string(i) +
+                                  ": the key's kind disagrees with its values");
+    const V3 p = rgb(l.position);
+    if (l.position.w != T(0)) {
+      const T wInv = T(1) / l.position.w;  // light.c: positional light, divide by w
+      c.position = scale(p, wInv);
+    } else {
+      c.direction = normalizeCpu(p);  // VP_pli for w = 0: the unit vector towards P
+      c.halfInfinite =
+          normalizeCpu(V3(c.direction.x + T(0), c.direction.y + T(0), c.direction.z + T(1)));
+    }
+    c.spotDirection = normalizeCpu(l.spotDirection);
+    c.cosCutoff = l.spotCosCutoff;
+    c.spotExponent = l.spotExponent;
+    c.k = l.attenuation;
+    if (c.kind == LightKind::DirectionalSpot) c.directionalSpot = spotFactor(c.direction, c);
+    for (int s = 0; s < 2; ++s) {
+      const MaterialT<T>& m = s == 0 ? setup.front : setup.back;
+      auto& prod = c.side[static_cast<std::size_t>(s)];
+      prod.ambient = mul(rgb(l.ambient), rgb(m.ambient));  // STATE_LIGHTPROD: light × material
+      prod.diffuse = mul(rgb(l.diffuse), rgb(m.diffuse));
+      prod.specular = mul(rgb(l.specular), rgb(m.specular));
+      const bool used = s == 0 || key_.twoSide;
+      const bool nonZero = prod.specular.x != T(0) || prod.specular.y != T(0) ||
+                           prod.specular.z != T(0);
+      if (used && nonZero && !specular)
+        throw std::invalid_argument("lighting: key.specular is false but light " +
+                                    std::to_string(i) + " has a specular product");
+      c.hasSpecular[static_cast<std::size_t>(s)] = nonZero;
+    }
+    kernels_[i] = pick(c.kind, localViewer, specular);
+  }
+}
+
+// One light's contribution, compiled for its kind and the global switches (§2.14.1, p. 63):
+//   c += att_i·spot_i·[a_cm·a_cli + (n ⊙ VP_pli)·d_cm·d_cli + f_i·(n ⊙ ĥ_i)^s_rm·s_cm·s_cli]
+// with the specular part going to `specular` (col0 itself, or the secondary colour).
+template <class T>
+template <LightKind K, bool LocalViewer, bool Specular>
+void Lighting<T>::kernel(const CompiledLight<T>& light, const CompiledSide<T>& side,
+                         const Vertex& v, V3& col0, V3& specular) {
+  using namespace lighting_detail;
+  using Ops = ScalarOps<T>;
+  constexpr bool kPositional = isPositional(K);
+  constexpr bool kSpot = isSpot(K);
+  constexpr bool kAttenuated = isAttenuated(K);
+  constexpr bool kFactor = kSpot || kAttenuated;  // Mesa: `att` defined
+  const auto& prod = light.side[static_cast<std::size_t>(v.side)];
+
+  V3 vp;     // VP_pli, unit
+  T rsq{};   // 1/||VP_pli||
+  if constexpr (kPositional) {
+    const V3 d = sub(light.position, v.position);  // VP = P − V
+    rsq = rsqrt(dotGpu(d, d));
+    vp = scale(d, rsq);
+  } else {
+    vp = light.direction;
+  }
+
+  T att{};  // att_i·spot_i
+  if constexpr (kFactor) {
+    T spot{};
+    if constexpr (kSpot) {
+      if constexpr (kPositional)
+        spot = spotFactor(vp, light);
+      else
+        spot = light.directionalSpot;  // spot_i applies to directional lights too (p. 63)
+    }
+    if constexpr (kAttenuated) {
+      // att_i = 1/(k0 + k1·d + k2·d²) (eq. 2.4, p. 62), as Mesa forms it: d = 1/rsq and k0
+      // multiplied by rsq·d, the dot summed ((k2·d² + k1·d) + k0·rd).
+      const T d = T(1) / rsq;
+      const T rd = rsq * d;
+      const T d2 = d * d;
+      const T distance = T(1) / ((light.k.z * d2 + light.k.y * d) + light.k.x * rd);
+      if constexpr (kSpot)
+        att = distance * spot;
+      else
+        att = distance;
+    } else {
+      att = spot;
+    }
+  }
+
+  const T nDotVP = dotGpu(v.normal, vp);
+  T diffuse = Ops::maxZero(nDotVP);  // n ⊙ VP_pli
+  if constexpr (kFactor) {
+    diffuse = diffuse * att;
+    mad(col0, att, prod.ambient);  // att·a_cm·a_cli
+  } else {
+    add(col0, prod.ambient);  // a_cm·a_cli
+  }
+  mad(col0, diffuse, prod.diffuse);  // (n ⊙ VP)·d_cm·d_cli
+
+  if constexpr (Specular) {
+    V3 h;  // ĥ_i (p. 63)
+    if constexpr (LocalViewer)
+      h = normalizeGpu(sub(vp, v.eyeHat));  // VP + VP_e, VP_e = −normalize(V)
+    else if constexpr (kPositional)
+      h = normalizeGpu(V3(vp.x + T(0), vp.y + T(0), vp.z + T(1)));  // VP + (0, 0, 1)
+    else
+      h = light.halfInfinite;  // CPU constant (STATE_LIGHT_HALF_VECTOR)
+    // f_i·(n ⊙ ĥ)^s: f_i = 1 where n·VP > 0 (Mesa's LIT: x ≤ 0 gives 0).
+    T power = Ops::ifPositive(nDotVP, Ops::pow(Ops::maxZero(dotGpu(v.normal, h)), side.shininess));
+    if constexpr (kFactor) power = power * att;
+    mad(specular, power, prod.specular);  // s_cm·s_cli
+  }
+}
+
+template <class T>
+typename Lighting<T>::Kernel Lighting<T>::pick(LightKind kind, bool localViewer, bool specular) {
+  auto flags = [&]<LightKind K>() -> Kernel {
+    if (!specular) return &kernel<K, false, false>;
+    return localViewer ? &kernel<K, true, true> : &kernel<K, false, true>;
+  };
+  switch (kind) {
+    case LightKind::Directional:
+      return flags.template operator()<LightKind::Directional>();
+    case LightKind::DirectionalSpot:
+      return flags.template operator()<LightKind::DirectionalSpot>();
+    case LightKind::Positional:
+      return flags.template operator()<LightKind::Positional>();
+    case LightKind::PositionalAttenuated:
+      return flags.template operator()<LightKind::PositionalAttenuated>();
+    case LightKind::PositionalSpot:
+      return flags.template operator()<LightKind::PositionalSpot>();
+    case LightKind::PositionalSpotAttenuated:
+      return flags.template operator()<LightKind::PositionalSpotAttenuated>();
+  }
+  return &kernel<LightKind::Directional, false, false>;
+}
+
+template <class T>
+typename Lighting<T>::Vertex Lighting<T>::vertex(const glm::vec<4, T>& eyePos,
+                                                 const glm::vec<3, T>& eyeNormal, bool backFace,
+                                                 bool needEyeHat) const {
+  using namespace lighting_detail;
+  Vertex v;
+  v.side = key_.twoSide && backFace ? 1 : 0;  // two-sided: back material and −n (p. 64)
+  V3 p(eyePos.x, eyePos.y, eyePos.z);
+  // V as a point (the spec's vectors join points); Mesa uses xyz as is, the same for w = 1.
+  if (eyePos.w != T(1)) p = scale(p, T(1) / eyePos.w);
+  v.position = p;
+  v.normal = v.side == 1 ? neg(eyeNormal) : eyeNormal;
+  if (needEyeHat) v.eyeHat = normalizeGpu(p);
+  return v;
+}
+
+template <class T>
+LitColor<T> Lighting<T>::finish(const V3& col0, const V3& col1, int side) const {
+  using Ops = ScalarOps<T>;
+  // Clamped to [0, 1] (§2.14.6); c_sec = (0, 0, 0, 1) unless separate specular (p. 63).
+  LitColor<T> r;
+  r.primary = glm::vec<4, T>(Ops::clampUnit(col0.x), Ops::clampUnit(col0.y),
+                             Ops::clampUnit(col0.z), sides_[static_cast<std::size_t>(side)].alpha);
+  if (key_.separateSpecular)
+    r.secondary = glm::vec<4, T>(Ops::clampUnit(col1.x), Ops::clampUnit(col1.y),
+                                 Ops::clampUnit(col1.z), T(1));
+  else
+    r.secondary = glm::vec<4, T>(T(0), T(0), T(0), T(1));
+  return r;
+}
+
+template <class T>
+LitColor<T> Lighting<T>::shade(const glm::vec<4, T>& eyePos, const glm::vec<3, T>& eyeNormal,
+                               bool backFace) const {
+  // c_pri = e_cm + a_cm·a_cs + Σ_i (...) (eq. 2.1, p. 62), c_sec per color control.
+  const Vertex v = vertex(eyePos, eyeNormal, backFace, key_.localViewer && key_.specular);
+  const CompiledSide<T>& side = sides_[static_cast<std::size_t>(v.side)];
+  V3 col0 = side.sceneColor;
+  V3 col1(T(0));
+  V3& specular = key_.separateSpecular ? col1 : col0;
+  for (std::size_t i = 0; i < count_; ++i) kernels_[i](lights_[i], side, v, col0, specular);
+  return finish(col0, col1, v.side);
+}
+
+template <class T>
+template <bool Record>
+LitColor<T> Lighting<T>::generic(const glm::vec<4, T>& eyePos, const glm::vec<3, T>& eyeNormal,
+                                 bool backFace, Terms<T>* terms) const {
+  using namespace lighting_detail;
+  using Ops = ScalarOps<T>;
+  const Vertex v = vertex(eyePos, eyeNormal, backFace, key_.localViewer);
+  const CompiledSide<T>& side = sides_[static_cast<std::size_t>(v.side)];
+  V3 col0 = side.sceneColor;
+  V3 col1(T(0));
+  V3& specularSum = key_.separateSpecular ? col1 : col0;
+  auto rgb0 = [](const V3& c) { return glm::vec<4, T>(c.x, c.y, c.z, T(0)); };
+  if constexpr (Record) {
+    terms->emission = rgb0(side.emission);
+    terms->sceneAmbient = rgb0(side.sceneAmbient);
+    terms->lights.clear();
+  }
+  for (std::size_t i = 0; i < count_; ++i) {
+    const CompiledLight<T>& light = lights_[i];
+    const LightKind kind = light.valueKind;  // decided from the values, not the key
+    const auto& prod = light.side[static_cast<std::size_t>(v.side)];
+    V3 vp = light.direction;
+    T rsq(T(1));
+    if (isPositional(kind)) {
+      const V3 d = sub(light.position, v.position);
+      rsq = rsqrt(dotGpu(d, d));
+      vp = scale(d, rsq);
+    }
+    // Every factor; 1 where the light has none (multiplying by an exact 1 changes no bit).
+    T spot(T(1));
+    if (isSpot(kind)) spot = isPositional(kind) ? spotFactor(vp, light) : light.directionalSpot;
+    T distance(T(1));
+    if (isAttenuated(kind)) {
+      const T d = T(1) / rsq;
+      const T rd = rsq * d;
+      const T d2 = d * d;
+      distance = T(1) / ((light.k.z * d2 + light.k.y * d) + light.k.x * rd);
+    }
+    const T att = isAttenuated(kind) ? (isSpot(kind) ? distance * spot : distance) : spot;
+    const T nDotVP = dotGpu(v.normal, vp);
+    const T diffuse = Ops::maxZero(nDotVP) * att;
+    V3 h;
+    if (key_.localViewer)
+      h = normalizeGpu(sub(vp, v.eyeHat));
+    else if (isPositional(kind))
+      h = normalizeGpu(V3(vp.x + T(0), vp.y + T(0), vp.z + T(1)));
+    else
+      h = light.halfInfinite;
+    const T nDotH = dotGpu(v.normal, h);
+    const T specularPower =
+        Ops::ifPositive(nDotVP, Ops::pow(Ops::maxZero(nDotH), side.shininess));
+    const T power = specularPower * att;
+    mad(col0, att, prod.ambient);
+    mad(col0, diffuse, prod.diffuse);
+    // A zero product adds an exact zero; skipping it keeps inf·0 (an overflowing power) out.
+    if (light.hasSpecular[static_cast<std::size_t>(v.side)]) mad(specularSum, power, prod.specular);
+    if constexpr (Record) {
+      LightTerms<T> t;
+      t.attenuation = distance;
+      t.spot = spot;
+      t.nDotL = nDotVP;
+      t.nDotH = nDotH;
+      t.specularPower = specularPower;
+      t.ambient = rgb0(scale(prod.ambient, att));
+      t.diffuse = rgb0(scale(prod.diffuse, diffuse));
+      t.specular = rgb0(scale(prod.specular, power));
+      terms->lights.push_back(t);
+    }
+  }
+  return finish(col0, col1, v.side);
+}
+
+template <class T>
+LitColor<T> Lighting<T>::shadeGeneric(const glm::vec<4, T>& eyePos,
+                                      const glm::vec<3, T>& eyeNormal, bool backFace) const {
+  return generic<false>(eyePos, eyeNormal, backFace, nullptr);
+}
+
+template <class T>
+Terms<T> Lighting<T>::terms(const glm::vec<4, T>& eyePos, const glm::vec<3, T>& eyeNormal,
+                            bool backFace) const {
+  Terms<T> t;
+  t.result = generic<true>(eyePos, eyeNormal, backFace, &t);
+  return t;
+}
+
+template <class M>
+LightingSetup<Bounded<M>> boundedSetup(const LightingSetup<float>& approx,
+                                       const LightingSetup<long double>& truth) {
+  using B = Bounded<M>;
+  if (approx.lights.size() != truth.lights.size() || !(approx.key == truth.key))
+    throw std::invalid_argument("boundedSetup: the float and long double setups differ");
+  auto s = [](float a, long double t) {
+    return B(t, bounded_detail::absl(static_cast<long double>(a) - t));
+  };
+  auto v3 = [&](const glm::vec3& a, const glm::vec<3, long double>& t) {
+    return glm::vec<3, B>(s(a.x, t.x), s(a.y, t.y), s(a.z, t.z));
+  };
+  auto v4 = [&](const glm::vec4& a, const glm::vec<4, long double>& t) {
+    return glm::vec<4, B>(s(a.x, t.x), s(a.y, t.y), s(a.z, t.z), s(a.w, t.w));
+  };
+  auto material = [&](const MaterialT<float>& a, const MaterialT<long double>& t) {
+    MaterialT<B> m;
+    m.ambient = v4(a.ambient, t.ambient);
+    m.diffuse = v4(a.diffuse, t.diffuse);
+    m.specular = v4(a.specular, t.specular);
+    m.emission = v4(a.emission, t.emission);
+    m.shininess = s(a.shininess, t.shininess);
+    return m;
+  };
+  LightingSetup<B> b;
+  b.key = truth.key;
+  for (std::size_t i = 0; i < truth.lights.size(); ++i) {
+    const LightEye<float>& a = approx.lights[i];
+    const LightEye<long double>& t = truth.lights[i];
+    LightEye<B> l;
+    l.position = v4(a.position, t.position);
+    l.spotDirection = v3(a.spotDirection, t.spotDirection);
+    l.ambient = v4(a.ambient, t.ambient);
+    l.diffuse = v4(a.diffuse, t.diffuse);
+    l.specular = v4(a.specular, t.specular);
+    l.spotExponent = s(a.spotExponent, t.spotExponent);
+    l.spotCutoff = s(a.spotCutoff, t.spotCutoff);
+    l.spotCosCutoff = s(a.spotCosCutoff, t.spotCosCutoff);
+    l.attenuation = v3(a.attenuation, t.attenuation);
+    b.lights.push_back(l);
+  }
+  b.front = material(approx.front, truth.front);
+  b.back = material(approx.back, truth.back);
+  b.sceneAmbient = v4(approx.sceneAmbient, truth.sceneAmbient);
+  return b;
+}
+
+template <class M>
+LitColor<Bounded<M>> errorBound(const LightingSetup<Bounded<M>>& setup, const glm::vec4& eyePos,
+                                const glm::vec3& eyeNormal, bool backFace) {
+  using B = Bounded<M>;
+  const glm::vec<4, B> p(B(eyePos.x), B(eyePos.y), B(eyePos.z), B(eyePos.w));
+  const glm::vec<3, B> n(B(eyeNormal.x), B(eyeNormal.y), B(eyeNormal.z));
+  return Lighting<B>(setup).shade(p, n, backFace);
+}
+
+extern template class Lighting<float>;
+extern template class Lighting<double>;
+extern template class Lighting<long double>;
+extern template class Lighting<Bounded<FloatRounding>>;
+
+}  // namespace lightlab::reference

@@ -17,6 +17,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <cmath>
+#include <type_traits>
 
 namespace lightlab::reference {
 

@@ -10,11 +10,11 @@ std::string loadApi(Api& api, const ProcLoader& load, bool requireExt) {
     missing += missing.empty() ? "" : ", ";
     missing += name;
   };
-#define LIGHTLAB_GL_LOAD_CORE(name)                                       \
-  api.name = reinterpret_cast<decltype(api.name)>(load(#name));           \
+#define LIGHTLAB_GL_LOAD_CORE(name)                             \
+  api.name = reinterpret_cast<decltype(api.name)>(load(#name)); \
   if (api.name == nullptr) note(#name);
-#define LIGHTLAB_GL_LOAD_EXT(name, type)                                  \
-  api.name = reinterpret_cast<type>(load(#name));                         \
+#define LIGHTLAB_GL_LOAD_EXT(name, type)          \
+  api.name = reinterpret_cast<type>(load(#name)); \
   if (api.name == nullptr && requireExt) note(#name);
   LIGHTLAB_GL_CORE_ENTRY_POINTS(LIGHTLAB_GL_LOAD_CORE)
   LIGHTLAB_GL_EXT_ENTRY_POINTS(LIGHTLAB_GL_LOAD_EXT)

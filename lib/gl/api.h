@@ -70,15 +70,15 @@ namespace lightlab::gl {
   X(glFinish)
 
 // Entry points beyond GL 1.1 (framebuffer objects, for the EGL backend): typed by <GL/glext.h>.
-#define LIGHTLAB_GL_EXT_ENTRY_POINTS(X)                                \
-  X(glGenFramebuffers, PFNGLGENFRAMEBUFFERSPROC)                       \
-  X(glDeleteFramebuffers, PFNGLDELETEFRAMEBUFFERSPROC)                 \
-  X(glBindFramebuffer, PFNGLBINDFRAMEBUFFERPROC)                       \
-  X(glFramebufferRenderbuffer, PFNGLFRAMEBUFFERRENDERBUFFERPROC)       \
-  X(glCheckFramebufferStatus, PFNGLCHECKFRAMEBUFFERSTATUSPROC)         \
-  X(glGenRenderbuffers, PFNGLGENRENDERBUFFERSPROC)                     \
-  X(glDeleteRenderbuffers, PFNGLDELETERENDERBUFFERSPROC)               \
-  X(glBindRenderbuffer, PFNGLBINDRENDERBUFFERPROC)                     \
+#define LIGHTLAB_GL_EXT_ENTRY_POINTS(X)                          \
+  X(glGenFramebuffers, PFNGLGENFRAMEBUFFERSPROC)                 \
+  X(glDeleteFramebuffers, PFNGLDELETEFRAMEBUFFERSPROC)           \
+  X(glBindFramebuffer, PFNGLBINDFRAMEBUFFERPROC)                 \
+  X(glFramebufferRenderbuffer, PFNGLFRAMEBUFFERRENDERBUFFERPROC) \
+  X(glCheckFramebufferStatus, PFNGLCHECKFRAMEBUFFERSTATUSPROC)   \
+  X(glGenRenderbuffers, PFNGLGENRENDERBUFFERSPROC)               \
+  X(glDeleteRenderbuffers, PFNGLDELETERENDERBUFFERSPROC)         \
+  X(glBindRenderbuffer, PFNGLBINDRENDERBUFFERPROC)               \
   X(glRenderbufferStorage, PFNGLRENDERBUFFERSTORAGEPROC)
 
 struct Api {

@@ -182,8 +182,8 @@ std::string CallTrace::toCProgram(const std::string& title) const {
       << "    fprintf(stderr, \"no OSMesa context\\n\");\n"
       << "    return 1;\n"
       << "  }\n"
-      << "  if (!OSMesaMakeCurrent(context, buffer, " << (floatBuffer ? "GL_FLOAT" : "GL_UNSIGNED_BYTE")
-      << ", kWidth, kHeight)) {\n"
+      << "  if (!OSMesaMakeCurrent(context, buffer, "
+      << (floatBuffer ? "GL_FLOAT" : "GL_UNSIGNED_BYTE") << ", kWidth, kHeight)) {\n"
       << "    fprintf(stderr, \"OSMesaMakeCurrent failed\\n\");\n"
       << "    return 1;\n"
       << "  }\n"

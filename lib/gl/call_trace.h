@@ -10,8 +10,13 @@ namespace lightlab::gl {
 
 // One argument: an enum (printed by name), an integer, a float, a float array, or a
 // reference to a named data block (vertex, normal and index arrays).
-struct EnumArg { std::uint32_t value; std::string name; };
-struct DataRef { std::string name; };
+struct EnumArg {
+  std::uint32_t value;
+  std::string name;
+};
+struct DataRef {
+  std::string name;
+};
 using Arg = std::variant<EnumArg, std::int64_t, double, std::vector<float>, DataRef>;
 
 struct Call {
@@ -26,8 +31,8 @@ struct Call {
 // can be exported as a standalone program.
 struct DataBlock {
   std::string name;
-  std::vector<float> floats;          // when the block is float data
-  std::vector<std::uint32_t> uints;   // when the block is index data
+  std::vector<float> floats;         // when the block is float data
+  std::vector<std::uint32_t> uints;  // when the block is index data
 };
 
 struct CallTrace {

@@ -90,7 +90,9 @@ struct DriverState {
 namespace {
 
 EnumArg e(GLenum value) { return {value, enumName(value)}; }
-EnumArg boolean(bool value) { return {GLenum(value ? GL_TRUE : GL_FALSE), value ? "GL_TRUE" : "GL_FALSE"}; }
+EnumArg boolean(bool value) {
+  return {GLenum(value ? GL_TRUE : GL_FALSE), value ? "GL_TRUE" : "GL_FALSE"};
+}
 std::vector<float> floats(const float* v, int n) { return std::vector<float>(v, v + n); }
 
 // Issues GL calls through the entry-point table, records each, checks glGetError after each.
@@ -134,14 +136,14 @@ class Gl {
     issue({"glLoadIdentity", {}}, [&] { api_.glLoadIdentity(); });
   }
   void lightfv(int light, GLenum pname, const float* v, int n) {
-    issue({"glLightfv", {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname),
-                         floats(v, n)}},
+    issue({"glLightfv",
+           {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname), floats(v, n)}},
           [&] { api_.glLightfv(GL_LIGHT0 + light, pname, v); });
   }
   void lightf(int light, GLenum pname, float v) {
-    issue({"glLightf", {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname),
-                        double(v)}},
-          [&] { api_.glLightf(GL_LIGHT0 + light, pname, v); });
+    issue(
+        {"glLightf", {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname), double(v)}},
+        [&] { api_.glLightf(GL_LIGHT0 + light, pname, v); });
   }
   void materialfv(GLenum face, GLenum pname, const glm::vec4& c) {
     const float* v = glm::value_ptr(c);
@@ -235,8 +237,8 @@ DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& p
     return result;
   }
   if (prepared.objects.size() != scene.objects.size()) {
-    error = "prepared scene has " + std::to_string(prepared.objects.size()) + " objects, the scene " +
-            std::to_string(scene.objects.size());
+    error = "prepared scene has " + std::to_string(prepared.objects.size()) +
+            " objects, the scene " + std::to_string(scene.objects.size());
     return result;
   }
   const int lightCount = int(scene.lights.size());
@@ -269,7 +271,8 @@ DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& p
     if (!inRange) {
       error = "objects[" + std::to_string(k) + "]: mesh arrays inconsistent (" +
               std::to_string(mesh->positions.size()) + " positions, " +
-              std::to_string(mesh->normals.size()) + " normals, an index out of range or not 3 a triangle)";
+              std::to_string(mesh->normals.size()) +
+              " normals, an index out of range or not 3 a triangle)";
       return result;
     }
     for (int i = 0; i < scene::kMaxLights; ++i) used[i] = used[i] || on[i];
@@ -406,7 +409,8 @@ DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& p
       if (!used[i]) continue;
       const scene::Light& want = scene.lights[i];
       LightState& have = s.lights[i];
-      const glm::mat4& m = want.space == scene::LightSpace::World ? prepared.eyeFromWorld : identity;
+      const glm::mat4& m =
+          want.space == scene::LightSpace::World ? prepared.eyeFromWorld : identity;
       if (same(m, s.modelview) != underCurrent) continue;
       const Placed<glm::vec4> position{want.position, m};
       if (!same(have.position, position)) {

@@ -13,8 +13,8 @@
 namespace lightlab::gl {
 
 struct DrawResult {
-  CallTrace trace;     // every call issued, in order, with its arguments
-  std::string error;   // first GL error: the call, its arguments and the error name; empty if none
+  CallTrace trace;    // every call issued, in order, with its arguments
+  std::string error;  // first GL error: the call, its arguments and the error name; empty if none
   bool ok() const { return error.empty(); }
 };
 

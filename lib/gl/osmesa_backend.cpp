@@ -76,8 +76,8 @@ class OSMesaBackend final : public Backend {
     void* buffer = format_ == PixelFormat::RGBA32F ? static_cast<void*>(floats_.data())
                                                    : static_cast<void*>(bytes_.data());
     return OSMesaMakeCurrent(context_, buffer,
-                             format_ == PixelFormat::RGBA32F ? GL_FLOAT : GL_UNSIGNED_BYTE,
-                             width_, height_) == GL_TRUE;
+                             format_ == PixelFormat::RGBA32F ? GL_FLOAT : GL_UNSIGNED_BYTE, width_,
+                             height_) == GL_TRUE;
   }
 
   void readPixels(float* rgba) const override {
@@ -129,8 +129,8 @@ BackendResult createBackend(const BackendOptions& options) {
   if (options.width < 1 || options.height < 1)
     return {nullptr, "bad buffer size " + std::to_string(options.width) + "x" +
                          std::to_string(options.height)};
-  const int attribs[] = {OSMESA_FORMAT,  OSMESA_RGBA,           OSMESA_DEPTH_BITS, 24,
-                         OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
+  const int attribs[] = {
+      OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
   OSMesaContext context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (context == nullptr) return {nullptr, "OSMesaCreateContextAttribs failed (RGBA, depth 24)"};
   auto backend = std::make_unique<OSMesaBackend>(context, options);

@@ -56,8 +56,10 @@ LightingKey Scene::key(std::size_t objectIndex) const {
     ++result.lightCount;
     lightSpecular = lightSpecular || rgbNonZero(light.specular);
   }
-  const bool materialSpecular =
-      rgbNonZero(object.front.specular) || (object.back && rgbNonZero(object.back->specular));
+  // The back material is read only with two-sided lighting (§2.14.1); otherwise the front
+  // lights back faces too.
+  const bool materialSpecular = rgbNonZero(object.front.specular) ||
+                                (model.twoSide && object.back && rgbNonZero(object.back->specular));
   result.specular = lightSpecular && materialSpecular;
   return result;
 }

@@ -90,11 +90,22 @@ TEST(GlMinimalState, DefaultSceneIssuesOnlyFrameAndGeometry) {
   // No glMaterial*, no glLight* (light 0's defaults, its default position (0,0,1,0) in eye
   // space), no glLightModel*, no glShadeModel, no glViewport (the initial viewport is the
   // buffer), and clear colour (0,0,0,1) differs from GL's (0,0,0,0).
-  const std::vector<std::string> expected = {
-      "glDisable",     "glClearColor",        "glClear",          "glEnable",
-      "glEnable",      "glMatrixMode",        "glLoadMatrixf",    "glMatrixMode",
-      "glEnable",      "glLoadMatrixf",       "glEnableClientState", "glEnableClientState",
-      "glVertexPointer", "glNormalPointer",   "glDrawElements",   "glFinish"};
+  const std::vector<std::string> expected = {"glDisable",
+                                             "glClearColor",
+                                             "glClear",
+                                             "glEnable",
+                                             "glEnable",
+                                             "glMatrixMode",
+                                             "glLoadMatrixf",
+                                             "glMatrixMode",
+                                             "glEnable",
+                                             "glLoadMatrixf",
+                                             "glEnableClientState",
+                                             "glEnableClientState",
+                                             "glVertexPointer",
+                                             "glNormalPointer",
+                                             "glDrawElements",
+                                             "glFinish"};
   EXPECT_EQ(callNames(drawn.trace), expected) << drawn.trace.listing();
   EXPECT_EQ(drawn.trace.calls[0].text(), "glDisable(GL_DITHER)");
   EXPECT_EQ(drawn.trace.calls[8].text(), "glEnable(GL_LIGHT0)");
@@ -199,9 +210,9 @@ TEST(GlMinimalState, BackMaterialOnlyWhenTwoSided) {
   ASSERT_TRUE(one);
   DrawResult drawn = drawOn(*one, s);
   ASSERT_TRUE(drawn.ok()) << drawn.error;
-  EXPECT_EQ(material(drawn.trace),
-            std::vector<std::string>{
-                "glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, {0.9, 0.1, 0.1, 1})"});
+  EXPECT_EQ(
+      material(drawn.trace),
+      std::vector<std::string>{"glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, {0.9, 0.1, 0.1, 1})"});
 
   s.model.twoSide = true;
   auto two = makeBackend(32, 32);
@@ -209,10 +220,9 @@ TEST(GlMinimalState, BackMaterialOnlyWhenTwoSided) {
   drawn = drawOn(*two, s);
   ASSERT_TRUE(drawn.ok()) << drawn.error;
   EXPECT_EQ(material(drawn.trace),
-            (std::vector<std::string>{
-                "glMaterialfv(GL_FRONT, GL_DIFFUSE, {0.9, 0.1, 0.1, 1})",
-                "glMaterialfv(GL_BACK, GL_DIFFUSE, {0.1, 0.9, 0.1, 1})",
-                "glMaterialfv(GL_BACK, GL_EMISSION, {0.1, 0.1, 0.1, 1})"}));
+            (std::vector<std::string>{"glMaterialfv(GL_FRONT, GL_DIFFUSE, {0.9, 0.1, 0.1, 1})",
+                                      "glMaterialfv(GL_BACK, GL_DIFFUSE, {0.1, 0.9, 0.1, 1})",
+                                      "glMaterialfv(GL_BACK, GL_EMISSION, {0.1, 0.1, 0.1, 1})"}));
   EXPECT_EQ(drawn.trace.count("glLightModeli"), 1u);
 }
 
@@ -241,9 +251,9 @@ TEST(GlMinimalState, PerObjectLightSubsets) {
     if ((call.name == "glEnable" || call.name == "glDisable") && passes(call, "GL_LIGHT1"))
       sequence.push_back(call.text());
   }
-  EXPECT_EQ(sequence, (std::vector<std::string>{"glEnable(GL_LIGHT0)", "draw",
-                                                "glDisable(GL_LIGHT0)", "glEnable(GL_LIGHT1)",
-                                                "draw", "draw"}));
+  EXPECT_EQ(sequence,
+            (std::vector<std::string>{"glEnable(GL_LIGHT0)", "draw", "glDisable(GL_LIGHT0)",
+                                      "glEnable(GL_LIGHT1)", "draw", "draw"}));
   // Object `a` (light 0, white) is grey-white at its centre; `c` (light 1, red) has no green.
   const std::vector<float> rgba = pixels(*backend);
   const float* centre = &rgba[(16 * 32 + 16) * 4];
@@ -267,8 +277,8 @@ TEST(GlMinimalState, SecondDrawIssuesOnlyChanges) {
   ASSERT_TRUE(second.ok()) << second.error;
   EXPECT_TRUE(first.trace.fromDefaultState);
   EXPECT_FALSE(second.trace.fromDefaultState);
-  EXPECT_EQ(callNames(second.trace), (std::vector<std::string>{"glClear", "glDrawElements",
-                                                               "glFinish"}))
+  EXPECT_EQ(callNames(second.trace),
+            (std::vector<std::string>{"glClear", "glDrawElements", "glFinish"}))
       << second.trace.listing();
   EXPECT_EQ(pixels(*backend), firstImage);
 }

@@ -128,9 +128,9 @@ std::size_t parseHeader(const std::string& data, const std::string& magic, int& 
 }
 
 struct Program {
-  std::string error;  // compile or run failure, with the output
-  std::vector<unsigned char> rgb;    // the PPM's pixels, rows top first
-  std::vector<float> pfm;            // the PFM's floats, rows as stored (bottom first)
+  std::string error;               // compile or run failure, with the output
+  std::vector<unsigned char> rgb;  // the PPM's pixels, rows top first
+  std::vector<float> pfm;          // the PFM's floats, rows as stored (bottom first)
   int width = 0, height = 0;
 };
 
@@ -150,9 +150,15 @@ Program compileAndRun(const std::string& source, const std::string& name, bool f
     result.error = "compile failed: " + compile + "\n" + readFile(log);
     return result;
   }
-  const std::string run = exe.string() + " " + ppm.string() +
-                          (floatBuffer ? " " + pfm.string() : "") + " > " + log.string() +
-                          " 2>&1";
+  // appended piece by piece: GCC 12 warns falsely (-Wrestrict) on `" " + string` here
+  std::string run = exe.string();
+  run += ' ';
+  run += ppm.string();
+  if (floatBuffer) {
+    run += ' ';
+    run += pfm.string();
+  }
+  run += " > " + log.string() + " 2>&1";
   if (std::system(run.c_str()) != 0) {
     result.error = "run failed: " + run + "\n" + readFile(log);
     return result;
@@ -270,13 +276,14 @@ TEST(GlTrace, ProgramShape) {
 // The listing's format, and the literal that carries each float exactly.
 TEST(GlTrace, ListingAndLiterals) {
   CallTrace trace;
+  trace.calls.push_back({"glLightfv",
+                         {EnumArg{0x4000, "GL_LIGHT0"}, EnumArg{0x1203, "GL_POSITION"},
+                          std::vector<float>{1.0f, 1.0f, 1.0f, 0.0f}}});
   trace.calls.push_back(
-      {"glLightfv",
-       {EnumArg{0x4000, "GL_LIGHT0"}, EnumArg{0x1203, "GL_POSITION"},
-        std::vector<float>{1.0f, 1.0f, 1.0f, 0.0f}}});
-  trace.calls.push_back({"glLightf", {EnumArg{0x4001, "GL_LIGHT1"}, EnumArg{0x1206, "GL_SPOT_CUTOFF"}, 22.5}});
-  trace.calls.push_back({"glDrawElements", {EnumArg{4, "GL_TRIANGLES"}, std::int64_t(6),
-                                            EnumArg{0x1405, "GL_UNSIGNED_INT"}, DataRef{"indices0"}}});
+      {"glLightf", {EnumArg{0x4001, "GL_LIGHT1"}, EnumArg{0x1206, "GL_SPOT_CUTOFF"}, 22.5}});
+  trace.calls.push_back({"glDrawElements",
+                         {EnumArg{4, "GL_TRIANGLES"}, std::int64_t(6),
+                          EnumArg{0x1405, "GL_UNSIGNED_INT"}, DataRef{"indices0"}}});
   EXPECT_EQ(trace.listing(),
             "glLightfv(GL_LIGHT0, GL_POSITION, {1, 1, 1, 0});\n"
             "glLightf(GL_LIGHT1, GL_SPOT_CUTOFF, 22.5);\n"
@@ -291,8 +298,8 @@ TEST(GlTrace, ListingAndLiterals) {
   // Every float comes back exactly through the C literal (strtof rounds correctly, as the
   // C compiler does for an 'f' literal): seeded random bit patterns, plus the extremes.
   std::mt19937 random(20240611);
-  std::vector<float> values = {0.0f, -0.0f, 1.0f, 3.14159274f, 1.17549435e-38f, 1.4e-45f,
-                               3.40282347e+38f, 0.2002002f};
+  std::vector<float> values = {0.0f,     -0.0f,           1.0f,      3.14159274f, 1.17549435e-38f,
+                               1.4e-45f, 3.40282347e+38f, 0.2002002f};
   for (int i = 0; i < 20000; ++i) {
     const std::uint32_t bits = random();
     float v;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -87,7 +88,11 @@ TEST_P(BadScene, FirstDiagnosticIsTheExpectedOne) {
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadScene, testing::ValuesIn(badScenes()),
                          [](const testing::TestParamInfo<fs::path>& info) {
-                           return info.param.stem().string();
+                           std::string name = info.param.stem().string();
+                           for (char& c : name) {  // gtest names: letters, digits, '_'
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return name;
                          });
 
 TEST(BadSceneCorpus, HasAtLeastThirtyDistinctCases) {

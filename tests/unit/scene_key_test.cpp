@@ -109,8 +109,11 @@ TEST(SceneKey, SpecularNeedsALightAndAMaterialOfTheSameObject) {
 
   Material shinyBack;
   shinyBack.specular = glm::vec4(1.0f);
-  s.objects[0].back = shinyBack;  // the back material counts too
+  s.objects[0].back = shinyBack;
+  EXPECT_FALSE(s.key().specular);  // GL reads the back material only when lighting two-sided
+  s.model.twoSide = true;
   EXPECT_TRUE(s.key().specular);
+  s.model.twoSide = false;
 
   // A shiny object under no specular light, beside a dull one under it: no pair, no term.
   Scene t;
