@@ -70,6 +70,7 @@ Runner addTrace(CLI::App& app);
 Runner addGallery(CLI::App& app);
 Runner addCheck(CLI::App& app);
 Runner addInfo(CLI::App& app);
+Runner addCompare(CLI::App& app);
 
 }  // namespace lightlab::app
 

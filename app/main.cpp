@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
       addTrace);
   add("gallery", "render every built-in scene to PNG and EXR, with an index.html contact sheet",
       addGallery);
+  add("compare", "GL against the reference, pixel by pixel: images, heatmaps, JSON, PASS/FAIL",
+      addCompare);
   add("check", "validate scene files without any GL", addCheck);
   add("info", "GL renderers found, versions, backends and libraries", addInfo);
 

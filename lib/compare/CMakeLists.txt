@@ -1,4 +1,4 @@
-# Pixel classification, metrics, tolerance policy, heatmaps and reports.
-add_library(lightlab_compare compare.cpp heatmap.cpp)
-target_include_directories(lightlab_compare PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(lightlab_compare PUBLIC lightlab_image)
+#Pixel classification, metrics, tolerance policy, heatmaps and reports.
+add_library(lightlab_compare compare.cpp heatmap.cpp policy.cpp)
+    target_include_directories(lightlab_compare PUBLIC ${PROJECT_SOURCE_DIR} / lib)
+        target_link_libraries(lightlab_compare PUBLIC lightlab_image lightlab_scene)

@@ -7,3 +7,7 @@ add_library(lightlab_gl
   osmesa_backend.cpp)
 target_include_directories(lightlab_gl PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(lightlab_gl PUBLIC lightlab_scene lightlab_image PRIVATE PkgConfig::OSMesa)
+
+if(LIGHTLAB_WINDOW)
+  add_subdirectory(window)
+endif()

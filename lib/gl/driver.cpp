@@ -368,20 +368,18 @@ DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& p
   // (identity for eye space, eyeFromWorld for world space). Lights no object uses are left
   // alone; spot parameters only matter for a spot (cutoff != 180), attenuation only for a
   // positional light (§2.14.1).
-  const glm::mat4 identity(1.0f);
   for (int i = 0; i < lightCount && gl.ok(); ++i) {
     if (!used[i]) continue;
     const scene::Light& want = scene.lights[i];
     LightState& have = s.lights[i];
-    const std::pair<glm::vec4*, std::pair<GLenum, const glm::vec4*>> colours[] = {
-        {&have.ambient, {GL_AMBIENT, &want.ambient}},
-        {&have.diffuse, {GL_DIFFUSE, &want.diffuse}},
-        {&have.specular, {GL_SPECULAR, &want.specular}}};
-    for (const auto& [state, wanted] : colours) {
-      if (same(*state, *wanted.second)) continue;
-      gl.lightfv(i, wanted.first, glm::value_ptr(*wanted.second), 4);
-      if (gl.ok()) *state = *wanted.second;
-    }
+    auto setColour = [&](glm::vec4& state, const glm::vec4& value, GLenum pname) {
+      if (same(state, value)) return;
+      gl.lightfv(i, pname, glm::value_ptr(value), 4);
+      if (gl.ok()) state = value;
+    };
+    setColour(have.ambient, want.ambient, GL_AMBIENT);
+    setColour(have.diffuse, want.diffuse, GL_DIFFUSE);
+    setColour(have.specular, want.specular, GL_SPECULAR);
     if (want.isSpot()) {
       if (!same(have.spotExponent, want.spotExponent)) {
         gl.lightf(i, GL_SPOT_EXPONENT, want.spotExponent);
@@ -402,16 +400,13 @@ DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& p
       }
     }
   }
-  // Positions: the lights placed under the modelview GL holds now go first, so that a frame
-  // drawn after another loads each matrix at most once.
-  auto placeLights = [&](bool underCurrent) {
+  // Positions, grouped by the modelview they are given under; the group whose matrix GL holds
+  // now goes first, so that each matrix is loaded at most once.
+  auto placeLightsUnder = [&](const glm::mat4& m, scene::LightSpace space) {
     for (int i = 0; i < lightCount && gl.ok(); ++i) {
-      if (!used[i]) continue;
       const scene::Light& want = scene.lights[i];
+      if (!used[i] || want.space != space) continue;
       LightState& have = s.lights[i];
-      const glm::mat4& m =
-          want.space == scene::LightSpace::World ? prepared.eyeFromWorld : identity;
-      if (same(m, s.modelview) != underCurrent) continue;
       const Placed<glm::vec4> position{want.position, m};
       if (!same(have.position, position)) {
         setModelview(m);
@@ -428,8 +423,14 @@ DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& p
       }
     }
   };
-  placeLights(true);
-  placeLights(false);
+  const glm::mat4 identity(1.0f);
+  if (same(s.modelview, prepared.eyeFromWorld)) {
+    placeLightsUnder(prepared.eyeFromWorld, scene::LightSpace::World);
+    placeLightsUnder(identity, scene::LightSpace::Eye);
+  } else {
+    placeLightsUnder(identity, scene::LightSpace::Eye);
+    placeLightsUnder(prepared.eyeFromWorld, scene::LightSpace::World);
+  }
 
   // Objects: lights on, material, modelview, arrays, triangles.
   auto setClientState = [&gl](bool& state, GLenum array) {

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -157,6 +159,53 @@ TEST(GlBackend, ReadbackConversions) {
   EXPECT_NEAR(centre[0], 0.3 + 0.04, 1e-6);
   EXPECT_NEAR(centre[1], 0.55 + 0.04, 1e-6);
   EXPECT_NEAR(centre[2], 0.7 + 0.04, 1e-6);
+}
+
+// Several contexts in one thread: each backend makes its own context current when it draws
+// or reads, and a context's image survives another context's work.
+TEST(GlBackend, TwoContextsInOneThread) {
+  const int w = 16, h = 16;
+  scene::Scene left = planeScene(w, h, {-2.0f, 0.0f, 0.0f});
+  scene::Scene right = planeScene(w, h, {2.0f, 0.0f, 0.0f});
+  auto a = makeBackend(PixelFormat::RGBA32F, w, h);
+  auto b = makeBackend(PixelFormat::RGBA32F, w, h);
+  ASSERT_TRUE(a && b);
+  ASSERT_TRUE(Driver(*a).draw(left, scene::prepare(left)).ok());
+  std::vector<float> first(std::size_t(w) * h * 4), later(first.size()), other(first.size());
+  a->readPixels(first.data());
+  ASSERT_TRUE(Driver(*b).draw(right, scene::prepare(right)).ok());
+  a->readPixels(later.data());
+  b->readPixels(other.data());
+  EXPECT_EQ(later, first);
+  const auto red = [w](const std::vector<float>& rgba, int x, int y) {
+    return rgba[(std::size_t(y) * w + x) * 4];
+  };
+  EXPECT_GT(red(first, 4, 8), 0.5f);   // the left plane in a
+  EXPECT_EQ(red(first, 12, 8), 0.0f);  // not the right one
+  EXPECT_GT(red(other, 12, 8), 0.5f);  // the right plane in b
+  EXPECT_EQ(red(other, 4, 8), 0.0f);
+}
+
+// lightlab_gl reaches GL only through the entry-point table: the library references no gl*
+// symbol (were it to, a binary that links libGL too would send those calls to GLVND, and
+// OSMesa would render nothing).
+TEST(GlBackend, LibraryCallsNoGlSymbolDirectly) {
+  const std::string library = std::string(LIGHTLAB_BINARY_DIR) + "/lib/gl/liblightlab_gl.a";
+  if (std::system("command -v nm >/dev/null 2>&1") != 0) GTEST_SKIP() << "no nm";
+  std::FILE* pipe = popen(("nm -u " + library + " 2>/dev/null").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string undefined, line;
+  char chunk[512];
+  while (std::fgets(chunk, sizeof chunk, pipe)) undefined += chunk;
+  ASSERT_EQ(pclose(pipe), 0) << "nm failed on " << library;
+  std::istringstream lines(undefined);
+  int osmesa = 0;
+  while (std::getline(lines, line)) {
+    const std::string symbol = line.substr(line.find_last_of(' ') + 1);
+    EXPECT_NE(symbol.rfind("gl", 0), 0u) << "direct GL call: " << symbol;
+    osmesa += symbol.rfind("OSMesa", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_GE(osmesa, 1);  // the scan saw the library's undefined symbols
 }
 
 }  // namespace

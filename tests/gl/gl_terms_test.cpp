@@ -1,6 +1,6 @@
 // Piglit style: one lighting term at a time, drawn by the Driver through genuine GL, probed
-// away from edges, against the value the GL 2.1 specification's formula gives (§2.14.1,
-// equation (2.1)) — computed here by hand in double, not by the reference renderer:
+// away from edges, against the value the GL 2.1 specification's formula gives (§2.14.1)
+// — computed here by hand in double, not by the reference renderer:
 //
 //   c = e_cm + a_cm·a_cs + Σ_i att_i · spot_i · (a_cm·a_cli + (n·VP_i) d_cm·d_cli
 //                                               + f_i (n·ĥ_i)^s_rm s_cm·s_cli),
@@ -50,12 +50,13 @@ constexpr double gamma(int n) { return n * kU / (1.0 - n * kU); }
 //     specification asks for about 1 part in 1e5 (§2.1.1), so a term with a power may be off
 //     by 1e-5 of itself, plus y times the relative error of its float base (≤ γ(16): a dot
 //     of 3 and two normalizations), which the power multiplies by y.
-// (3) RGBA8. llvmpipe stores round-half-even(255·x') of its float colour x' (LLVMPIPE.md):
-//     x' is within the tolerance t of x, and the float product 255·x' adds at most
-//     255·2^-24. So the byte is round(255·x) exactly unless 255·x lies within
-//     255·(t + 2^-24) of a half integer, where it may be either neighbour: never off by more
-//     than one. The test asserts the byte lies in [round(255(x − t) − ε), round(255(x + t) + ε)],
-//     ε = 255·2^-24, an interval of one value (exact) or two (1 LSB).
+// (3) RGBA8. llvmpipe stores round-half-even(255·x') of its float colour x' (LLVMPIPE.md;
+//     measured exactly by Rgba8IsTheQuantizedFloatRender below, softpipe too): x' is within the
+//     tolerance t of x, and the float product 255·x' adds at most 255·2^-24. So the byte is
+//     round(255·x) exactly unless 255·x lies within 255·(t + 2^-24) of a half integer, where it may
+//     be either neighbour: never off by more than one. The test asserts the byte lies in
+//     [round(255(x − t) − ε), round(255(x + t) + ε)], ε = 255·2^-24, an interval of one value
+//     (exact) or two (1 LSB).
 struct Expected {
   glm::dvec4 rgba;   // the formula's value, clamped
   double tolerance;  // on each component, from (1) and (2)
@@ -349,6 +350,26 @@ TEST_P(GlTerms, OneSidedBackFace) {
   const glm::dvec3 c = rgb(s.model.ambient) * rgb(front.ambient);
   probe(s, {clamp01(glm::dvec4(c, double(front.diffuse.a))), floatBound(largest(c))},
         name("one-sided back"));
+}
+
+// A world-space light is placed under the view: seen from (5,0,0), the world's +x is the eye's
+// +z and its +z the eye's −x, so the world direction (4,0,3) is (−3,0,4) in eye space; the
+// plane, turned 90° about y to face the camera, has n·VP = 4/5 (0.6 if the light were taken
+// in eye space).
+TEST_P(GlTerms, WorldSpaceLight) {
+  scene::Scene s = planeScene(GetParam());
+  s.camera.eye = {5.0f, 0.0f, 0.0f};
+  s.objects[0].rotate = scene::Rotation{90.0f, {0.0f, 1.0f, 0.0f}};
+  s.objects[0].front.diffuse = {0.5f, 0.6f, 0.7f, 1.0f};
+  scene::Light light = blackLight(0);
+  light.position = {4.0f, 0.0f, 3.0f, 0.0f};
+  light.space = scene::LightSpace::World;
+  light.diffuse = {1.0f, 1.0f, 1.0f, 1.0f};
+  s.lights = {light};
+  const glm::dvec3 c = 0.8 * rgb(s.objects[0].front.diffuse);
+  const double tolerance = floatBound(largest(c));
+  probe(s, {clamp01(glm::dvec4(c, 1.0)), tolerance}, name("world-space light"));
+  ASSERT_GT(0.2 * 0.5, 100 * tolerance);  // eye space would give 0.6·d, far outside
 }
 
 // A sphere: the pole (0,0,1) is a vertex; an odd image puts it on the centre of pixel

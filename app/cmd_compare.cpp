@@ -1,0 +1,72 @@
+// lightlab compare SCENE --out DIR: GL against the reference at every level; images,
+// heatmaps, class masks, JSON; an idiff-like summary on stdout.
+#include "common.h"
+#include "comparison.h"
+
+#include "image/atomic_file.h"
+
+#include <filesystem>
+#include <iostream>
+
+namespace lightlab::app {
+namespace {
+
+struct CompareArgs {
+  std::string scene, out = "compare", driver = "llvmpipe", size;
+  std::vector<std::string> levels;
+};
+
+int runCompare(const CompareArgs& a) {
+  std::string text;
+  auto scene = loadSceneArg(a.scene, &text);
+  if (!scene) return kExitBadInput;
+  CompareOptions o;
+  o.outDir = a.out;
+  o.levels = a.levels;
+  o.driver = a.driver;
+  if (!a.size.empty()) {
+    std::string error;
+    if (!parseSize(a.size, o.width, o.height, error)) {
+      std::cerr << "lightlab compare: error: " << error << "\n";
+      return kExitBadInput;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  if (ec) {
+    std::cerr << "lightlab compare: error: --out " << a.out << ": " << ec.message() << "\n";
+    return kExitBadInput;
+  }
+  selectDriver(a.driver);
+  SceneComparison c = compareScene(*scene, o);
+  std::cout << summary(c);
+  nlohmann::json j = toJson(c);
+  j["scene_hash"] = sceneHash(text);
+  const std::string path = (std::filesystem::path(a.out) / scene->name / "compare.json").string();
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  if (auto e = image::writeFileAtomic(path, j.dump(2) + "\n"); !e.empty()) {
+    std::cerr << "lightlab compare: error: " << e << "\n";
+    return kExitBadInput;
+  }
+  if (!c.error.empty()) std::cerr << "lightlab compare: error: " << c.error << "\n";
+  return c.exitCode;
+}
+
+}  // namespace
+
+Runner addCompare(CLI::App& cmd) {
+  auto a = std::make_shared<CompareArgs>();
+  cmd.footer(
+      "Exit status: 0 every level passed, 1 GL and the reference disagree beyond the "
+      "tolerance (docs/tolerance.md), 2 bad input, 3 no GL context.");
+  cmd.add_option("scene", a->scene, "scene file or built-in scene name")->required();
+  cmd.add_option("-o,--out", a->out, "output directory (DIR/<scene>/…)")->capture_default_str();
+  cmd.add_option("--level", a->levels, "only these levels: raster, raster-float, raster-rgba8");
+  cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
+      ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
+      ->capture_default_str();
+  cmd.add_option("--size", a->size, "image size WxH (default: the scene's)");
+  return [a] { return runCompare(*a); };
+}
+
+}  // namespace lightlab::app

@@ -1,0 +1,287 @@
+#include "comparison.h"
+
+#include "common.h"
+#include "compare/heatmap.h"
+#include "compare/policy.h"
+#include "reference/renderer.h"
+#include "scene/prepared.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace lightlab::app {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+bool wants(const CompareOptions& o, const std::string& level) {
+  if (o.levels.empty()) return true;
+  for (const auto& l : o.levels)
+    if (level.rfind(l, 0) == 0) return true;  // "raster" selects raster-float and raster-rgba8
+  return false;
+}
+
+// GL's coverage: the float buffer is cleared to −1, a value the clamped vertex colours can
+// never produce (§2.14.6), so a pixel is covered exactly when its alpha is not −1.
+constexpr float kUncovered = -1.0f;
+
+std::string writeLevelImages(const fs::path& dir, const std::string& level, const image::Image& gl,
+                             const image::Image& ref,
+                             const std::vector<compare::PixelClass>& classes, double scaleMax,
+                             bool rgba8, std::vector<std::string>& written) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return dir.string() + ": cannot create (" + ec.message() + ")";
+  auto put = [&](const std::string& name, const image::Image8& img) -> std::string {
+    written.push_back(level + "-" + name);
+    return image::writePng((dir / (level + "-" + name)).string(), img);
+  };
+  std::string e;
+  if (rgba8) {
+    if (e = put("gl.png", image::quantize(gl)); !e.empty()) return e;
+    if (e = put("reference.png", image::quantize(ref)); !e.empty()) return e;
+  } else {
+    written.push_back(level + "-gl.exr");
+    if (e = image::writeExr((dir / (level + "-gl.exr")).string(), gl); !e.empty()) return e;
+    written.push_back(level + "-reference.exr");
+    if (e = image::writeExr((dir / (level + "-reference.exr")).string(), ref); !e.empty()) return e;
+    if (e = put("gl.png", image::quantize(gl)); !e.empty()) return e;
+    if (e = put("reference.png", image::quantize(ref)); !e.empty()) return e;
+  }
+  if (e = put("heatmap.png", compare::heatmap(gl, ref, classes, scaleMax)); !e.empty()) return e;
+  return put("mask.png", compare::classMask(gl.width, gl.height, classes));
+}
+
+// The heatmap's full scale: the threshold, so that anything at the top of the palette is at or
+// over the tolerance; at least the largest interior error seen, when that is larger.
+double heatScale(const compare::Comparison& c) {
+  return std::max(c.tolerance.threshold(), c.interior.maxAbs) / 1.0;
+}
+
+}  // namespace
+
+bool SceneComparison::pass() const {
+  if (!error.empty()) return false;
+  for (const auto& l : levels)
+    if (!l.comparison.pass) return false;
+  return true;
+}
+
+SceneComparison compareScene(const scene::Scene& sceneIn, const CompareOptions& options) {
+  SceneComparison out;
+  out.scene = sceneIn.name;
+  out.title = sceneIn.info.title;
+  if (auto refusals = scene::glRefusals(sceneIn); !refusals.empty()) {
+    out.error = "GL cannot render this scene (target = \"reference\"): " + refusals.front();
+    out.exitCode = kExitBadInput;
+    return out;
+  }
+  const compare::EquationProfile profile = compare::profileOf(sceneIn);
+  const scene::PreparedScene prepared = scene::prepare(sceneIn, options.width, options.height);
+  const fs::path dir = fs::path(options.outDir) / sceneIn.name;
+
+  // GL, float buffer cleared to −1 (coverage), and RGBA8.
+  scene::Scene coverageScene = sceneIn;
+  coverageScene.image.background = glm::vec4(kUncovered);
+  auto t0 = Clock::now();
+  GlRender glFloat = renderGl(coverageScene, gl::PixelFormat::RGBA32F, prepared.width,
+                              prepared.height, options.driver);
+  const double glFloatSeconds = since(t0);
+  if (!glFloat.error.empty()) {
+    out.error = glFloat.error;
+    out.exitCode = glFloat.exitCode;
+    return out;
+  }
+  out.context = glFloat.context;
+  const bool yDown = true;  // OSMesa's buffer (gl::Backend::yDown)
+
+  compare::Coverage coverage;
+  coverage.width = prepared.width;
+  coverage.height = prepared.height;
+  coverage.gl.resize(std::size_t(prepared.width) * std::size_t(prepared.height));
+  for (std::size_t i = 0; i < coverage.gl.size(); ++i)
+    coverage.gl[i] = glFloat.color.pixels[i * 4 + 3] != kUncovered;
+  // The images shown carry the scene's background where nothing was drawn.
+  for (std::size_t i = 0; i < coverage.gl.size(); ++i)
+    if (!coverage.gl[i])
+      for (int c = 0; c < 4; ++c) glFloat.color.pixels[i * 4 + c] = sceneIn.image.background[c];
+
+  reference::RenderOptions ro;
+  ro.yDown = yDown;
+  t0 = Clock::now();
+  reference::RenderOutput<float> ref = reference::render<float>(sceneIn, prepared, ro);
+  const double refFloatSeconds = since(t0);
+  if (!ref.error.empty()) {
+    out.error = "reference: " + ref.error;
+    out.exitCode = kExitFailed;
+    return out;
+  }
+  coverage.reference.resize(coverage.gl.size());
+  for (std::size_t i = 0; i < coverage.reference.size(); ++i)
+    coverage.reference[i] = ref.object[i] != reference::kNoObject;
+  const std::vector<compare::PixelClass> classes = compare::classify(coverage);
+  out.coverageMismatches = std::size_t(
+      std::count(classes.begin(), classes.end(), compare::PixelClass::CoverageMismatch));
+
+  if (wants(options, "raster-float")) {
+    LevelResult l;
+    l.level = "raster-float";
+    l.what = "GL RGBA32F render against the reference in float, pixel by pixel";
+    l.comparison = compare::compareImages(glFloat.color, ref.color, classes,
+                                          compare::rasterFloatTolerance(profile), 1.0);
+    l.glSeconds = glFloatSeconds;
+    l.referenceSeconds = refFloatSeconds;
+    if (options.writeImages)
+      if (auto e = writeLevelImages(dir, l.level, glFloat.color, ref.color, classes,
+                                    heatScale(l.comparison), false, l.images);
+          !e.empty()) {
+        out.error = e;
+        out.exitCode = kExitBadInput;
+        return out;
+      }
+    out.levels.push_back(std::move(l));
+  }
+
+  if (wants(options, "raster-rgba8")) {
+    t0 = Clock::now();
+    GlRender gl8 =
+        renderGl(sceneIn, gl::PixelFormat::RGBA8, prepared.width, prepared.height, options.driver);
+    const double gl8Seconds = since(t0);
+    if (!gl8.error.empty()) {
+      out.error = gl8.error;
+      out.exitCode = gl8.exitCode;
+      return out;
+    }
+    reference::RenderOptions ro8 = ro;
+    ro8.rgba8 = true;
+    t0 = Clock::now();
+    reference::RenderOutput<float> ref8 = reference::render<float>(sceneIn, prepared, ro8);
+    const double ref8Seconds = since(t0);
+    LevelResult l;
+    l.level = "raster-rgba8";
+    l.what = "GL RGBA8 render against the reference's RGBA8 conversion, in 8-bit levels";
+    l.comparison = compare::compareImages(gl8.color, ref8.color, classes,
+                                          compare::raster8Tolerance(profile), 255.0);
+    l.glSeconds = gl8Seconds;
+    l.referenceSeconds = ref8Seconds;
+    if (options.writeImages)
+      if (auto e =
+              writeLevelImages(dir, l.level, gl8.color, ref8.color, classes,
+                               std::max(1.0, l.comparison.interior.maxAbs) / 255.0, true, l.images);
+          !e.empty()) {
+        out.error = e;
+        out.exitCode = kExitBadInput;
+        return out;
+      }
+    out.levels.push_back(std::move(l));
+  }
+  out.exitCode = out.pass() ? kExitOk : kExitFailed;
+  return out;
+}
+
+nlohmann::json toJson(const compare::Comparison& c) {
+  using nlohmann::json;
+  auto metrics = [](const compare::Metrics& m) {
+    json j = {{"pixels", m.pixels},
+              {"max_abs", m.maxAbs},
+              {"mean_abs", m.meanAbs},
+              {"rms", m.rms},
+              {"psnr_db", std::isfinite(m.psnr) ? json(m.psnr) : json("inf")},
+              {"values_over_threshold", m.valuesOverThreshold},
+              {"exact_pixels", m.exactPixels},
+              {"within_1_unit_pixels", m.within1Pixels}};
+    if (m.worstX >= 0)
+      j["worst"] = {{"x", m.worstX},
+                    {"y", m.worstY},
+                    {"channel", "RGB"[m.worstChannel]},
+                    {"gl", m.worstGl},
+                    {"reference", m.worstReference}};
+    j["ulp_histogram"] = m.ulpHistogram;
+    return j;
+  };
+  json parts = json::array();
+  for (const auto& p : c.tolerance.parts)
+    parts.push_back({{"name", p.name}, {"value", p.value}, {"derivation", p.derivation}});
+  json classes;
+  for (int k = 0; k < compare::kPixelClassCount; ++k)
+    classes[compare::name(compare::PixelClass(k))] = c.classCounts[std::size_t(k)];
+  return {{"verdict", c.verdict},
+          {"pass", c.pass},
+          {"size", {c.width, c.height}},
+          {"classes", classes},
+          {"interior", metrics(c.interior)},
+          {"edge", metrics(c.edge)},
+          {"unstable", metrics(c.unstable)},
+          {"tolerance",
+           {{"unit", c.tolerance.unit},
+            {"threshold", c.tolerance.threshold()},
+            {"fail_fraction", c.tolerance.failFraction},
+            {"parts", parts}}}};
+}
+
+nlohmann::json provenanceJson(const gl::ContextInfo& context) {
+  const char* threads = std::getenv("LP_NUM_THREADS");
+  return {{"GL_RENDERER", context.renderer},
+          {"GL_VERSION", context.version},
+          {"GL_VENDOR", context.vendor},
+          {"backend", context.backend},
+          {"lightlab_commit", LIGHTLAB_COMMIT},
+          {"lightlab_version", LIGHTLAB_VERSION},
+          {"cpu", cpuFeatures()},
+          {"LP_NUM_THREADS", threads ? threads : "(unset: llvmpipe uses every core)"}};
+}
+
+nlohmann::json toJson(const SceneComparison& c) {
+  nlohmann::json levels = nlohmann::json::array();
+  for (const auto& l : c.levels) {
+    nlohmann::json j = toJson(l.comparison);
+    j["level"] = l.level;
+    j["what"] = l.what;
+    j["gl_seconds"] = l.glSeconds;
+    j["reference_seconds"] = l.referenceSeconds;
+    j["images"] = l.images;
+    levels.push_back(j);
+  }
+  return {{"scene", c.scene},
+          {"title", c.title},
+          {"pass", c.pass()},
+          {"error", c.error},
+          {"coverage_mismatches", c.coverageMismatches},
+          {"levels", levels},
+          {"provenance", provenanceJson(c.context)}};
+}
+
+std::string summary(const SceneComparison& c) {
+  std::ostringstream s;
+  if (!c.error.empty()) {
+    s << c.scene << ": ERROR: " << c.error << "\n";
+    return s.str();
+  }
+  s << c.scene << ": " << (c.pass() ? "PASS" : "FAIL")
+    << "  (coverage mismatches: " << c.coverageMismatches << ")\n";
+  for (const auto& l : c.levels) {
+    const auto& m = l.comparison.interior;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "  %-13s %-4s interior %zu px: max %.3g (threshold %.3g %s), mean %.3g, "
+                  "over %zu",
+                  l.level.c_str(), l.comparison.pass ? "PASS" : "FAIL", m.pixels, m.maxAbs,
+                  l.comparison.tolerance.threshold(), l.comparison.tolerance.unit.c_str(),
+                  m.meanAbs, m.valuesOverThreshold);
+    s << line;
+    if (m.worstX >= 0)
+      s << "; worst (" << m.worstX << ", " << m.worstY << ") "
+        << "RGB"[m.worstChannel] << " GL " << m.worstGl << " reference " << m.worstReference;
+    s << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace lightlab::app

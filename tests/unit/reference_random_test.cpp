@@ -1,0 +1,267 @@
+// The lighting equation over seeded random trials (std::mt19937, fixed seed): thousands of
+// random lights, materials, normals and positions.
+//
+// 1. Specialized == generic, bit for bit, in float (and double, long double).
+// 2. float against long double, asserted per sample with a DERIVED bound: the running error
+//    analysis Bounded<FloatRounding> (reference/lighting.h) replays the float evaluation and
+//    carries, through every operation, a bound on how far the float result can be:
+//      + −   |ẑ − z| ≤ u|z| + (1 + u)(e_x + e_y)
+//      ×     |ẑ − z| ≤ u|z| + (1 + u)(|x|e_y + |y|e_x + e_x e_y) + η
+//      ÷     |ẑ − z| ≤ u|z| + (1 + u)(e_x + |z|e_y)/(|y| − e_y) + η
+//      √     |ẑ − z| ≤ u|z| + (1 + u)·min(√e_x, e_x/(√x + √(x − e_x)))
+//      pow   the extremes of x^y over [x ± e_x] (monotone), plus pow's own 1 ulp: so the
+//            relative error of n·ĥ is multiplied by s, the condition number of x^s
+//      max, clamp   non-expansive: the image of [x ± e]
+//      f_i, spot cone   a jump of the whole term where the float may land on the other side
+//    with u = 2^-24 (+ 2^-64 for the long double truth itself), η = 2^-149 (underflow);
+//    docs/lighting.md derives each rule. The assertion is |float − long double| ≤ bound per
+//    channel per sample; the maximum of error/bound is reported (and must be ≤ 1).
+// 3. The bound's value is the long double result (it runs the same operations).
+#include "reference/lighting.h"
+#include "reference/lighting_setup.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <iostream>
+#include <random>
+#include <sstream>
+
+namespace lightlab::reference {
+namespace {
+
+using LD = long double;
+using B = Bounded<FloatRounding>;
+
+constexpr std::uint32_t kSeed = 20240613u;
+constexpr int kSetups = 5000;
+constexpr int kPointsPerSetup = 4;
+
+class Random {
+ public:
+  explicit Random(std::uint32_t seed) : g_(seed) {}
+  float uniform(float a, float b) { return std::uniform_real_distribution<float>(a, b)(g_); }
+  bool chance(double p) { return std::bernoulli_distribution(p)(g_); }
+  int integer(int a, int b) { return std::uniform_int_distribution<int>(a, b)(g_); }
+  glm::vec3 unit() {
+    for (;;) {
+      const glm::dvec3 v(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+      const double len = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+      if (len > 0.1 && len <= 1.0) return glm::vec3(v / len);
+    }
+  }
+  glm::vec4 color(float lo, float hi) {
+    // Mostly in [lo, hi]; now and then outside [0, 1] (GL accepts any light or material colour).
+    const bool wild = chance(0.1);
+    auto c = [&] { return wild ? uniform(-0.2f, 1.3f) : uniform(lo, hi); };
+    return glm::vec4(c(), c(), c(), uniform(0.0f, 1.0f));
+  }
+
+ private:
+  std::mt19937 g_;
+};
+
+LightEye<float> randomLight(Random& r) {
+  LightEye<float> l;
+  const bool positional = r.chance(0.6);
+  const bool spot = r.chance(0.4);
+  if (positional) {
+    const float w = r.chance(0.2) ? (r.chance(0.5) ? 0.5f : 2.0f) : 1.0f;
+    l.position = glm::vec4(r.uniform(-10, 10), r.uniform(-10, 10), r.uniform(-10, 10), w);
+  } else {
+    l.position = glm::vec4(r.unit() * r.uniform(0.5f, 3.0f), 0.0f);
+  }
+  l.ambient = r.color(0.0f, 0.3f);
+  l.diffuse = r.color(0.0f, 1.0f);
+  l.specular = r.color(0.0f, 1.0f);
+  if (spot) {
+    l.spotCutoff = r.uniform(1.0f, 90.0f);
+    l.spotExponent = r.chance(0.2) ? 0.0f : r.uniform(0.0f, 128.0f);
+    // Aim near the points so that the cone edge crosses them.
+    const glm::vec3 target(r.uniform(-5, 5), r.uniform(-5, 5), r.uniform(-15, -1));
+    const glm::vec3 from = positional ? glm::vec3(l.position) / l.position.w : -glm::vec3(l.position);
+    glm::vec3 d = positional ? target - from : from;
+    d = glm::normalize(d) + 0.3f * r.unit();
+    l.spotDirection = d * r.uniform(0.5f, 2.0f);
+  }
+  l.spotCosCutoff = spotCosCutoff<float>(l.spotCutoff);
+  if (positional && r.chance(0.6))
+    l.attenuation = glm::vec3(r.uniform(0.05f, 2.0f), r.uniform(0.0f, 1.0f), r.uniform(0.0f, 0.5f));
+  return l;
+}
+
+MaterialT<float> randomMaterial(Random& r) {
+  MaterialT<float> m;
+  m.ambient = r.color(0.0f, 1.0f);
+  m.diffuse = r.color(0.0f, 1.0f);
+  m.specular = r.chance(0.2) ? glm::vec4(0, 0, 0, 1) : r.color(0.0f, 1.0f);
+  m.emission = r.color(0.0f, 0.3f);
+  m.shininess = r.chance(0.2) ? 0.0f : r.uniform(0.0f, 128.0f);
+  return m;
+}
+
+template <class T>
+MaterialT<T> widen(const MaterialT<float>& m) {
+  auto v = [](const glm::vec4& c) { return glm::vec<4, T>(T(c.x), T(c.y), T(c.z), T(c.w)); };
+  MaterialT<T> w;
+  w.ambient = v(m.ambient);
+  w.diffuse = v(m.diffuse);
+  w.specular = v(m.specular);
+  w.emission = v(m.emission);
+  w.shininess = T(m.shininess);
+  return w;
+}
+
+// The same float scene in T (GL's float state, exactly; cos(cutoff) per T).
+template <class T>
+LightingSetup<T> widen(const LightingSetup<float>& f) {
+  LightingSetup<T> s;
+  s.key = f.key;
+  for (const auto& l : f.lights) s.lights.push_back(convertLight<T>(l));
+  s.front = widen<T>(f.front);
+  s.back = widen<T>(f.back);
+  const glm::vec4& a = f.sceneAmbient;
+  s.sceneAmbient = glm::vec<4, T>(T(a.x), T(a.y), T(a.z), T(a.w));
+  return s;
+}
+
+LightingSetup<float> randomSetup(Random& r) {
+  LightingSetup<float> s;
+  s.key.localViewer = r.chance(0.5);
+  s.key.twoSide = r.chance(0.5);
+  s.key.separateSpecular = r.chance(0.5);
+  const int n = r.integer(1, scene::kMaxLights);
+  for (int i = 0; i < n; ++i) s.lights.push_back(randomLight(r));
+  s.front = randomMaterial(r);
+  s.back = r.chance(0.5) ? s.front : randomMaterial(r);
+  s.sceneAmbient = r.color(0.0f, 0.5f);
+  refreshKey(s);
+  return s;
+}
+
+struct Point {
+  glm::vec4 position;
+  glm::vec3 normal;
+  bool backFace;
+};
+
+Point randomPoint(Random& r) {
+  Point p;
+  p.position = glm::vec4(r.uniform(-5, 5), r.uniform(-5, 5), r.uniform(-15, -1), 1.0f);
+  if (r.chance(0.1)) p.position *= r.uniform(0.5f, 2.0f);  // the same point, w != 1
+  p.normal = r.unit();
+  if (r.chance(0.1)) p.normal *= r.uniform(0.5f, 1.5f);  // not unit: GL_NORMALIZE off
+  p.backFace = r.chance(0.5);
+  return p;
+}
+
+template <class T>
+bool sameBits(const LitColor<T>& a, const LitColor<T>& b) {
+  // Compare the value bits only (long double has 6 padding bytes per element).
+  for (int c = 0; c < 4; ++c) {
+    const T x[2] = {a.primary[c], a.secondary[c]};
+    const T y[2] = {b.primary[c], b.secondary[c]};
+    for (int k = 0; k < 2; ++k) {
+      unsigned char bx[sizeof(T)] = {}, by[sizeof(T)] = {};
+      std::memcpy(bx, &x[k], sizeof(T) > 10 ? 10 : sizeof(T));
+      std::memcpy(by, &y[k], sizeof(T) > 10 ? 10 : sizeof(T));
+      if (std::memcmp(bx, by, sizeof(T)) != 0) return false;
+    }
+  }
+  return true;
+}
+
+template <class T>
+void expectSpecializedIsGeneric() {
+  Random r(kSeed);
+  int samples = 0;
+  for (int s = 0; s < kSetups; ++s) {
+    const LightingSetup<T> setup = widen<T>(randomSetup(r));
+    const Lighting<T> lighting(setup);
+    for (int k = 0; k < kPointsPerSetup; ++k) {
+      const Point p = randomPoint(r);
+      const glm::vec<4, T> pos(T(p.position.x), T(p.position.y), T(p.position.z),
+                               T(p.position.w));
+      const glm::vec<3, T> n(T(p.normal.x), T(p.normal.y), T(p.normal.z));
+      const LitColor<T> a = lighting.shade(pos, n, p.backFace);
+      const LitColor<T> b = lighting.shadeGeneric(pos, n, p.backFace);
+      ASSERT_TRUE(sameBits(a, b)) << "setup " << s << " point " << k;
+      ++samples;
+    }
+  }
+  EXPECT_EQ(samples, kSetups * kPointsPerSetup);
+}
+
+TEST(ReferenceRandom, SpecializedIsGenericBitForBitInFloat) { expectSpecializedIsGeneric<float>(); }
+TEST(ReferenceRandom, SpecializedIsGenericInDouble) { expectSpecializedIsGeneric<double>(); }
+TEST(ReferenceRandom, SpecializedIsGenericInLongDouble) {
+  expectSpecializedIsGeneric<long double>();
+}
+
+TEST(ReferenceRandom, FloatAgainstLongDoubleWithinTheDerivedBound) {
+  Random r(kSeed);
+  int samples = 0, unstable = 0, lights = 0;
+  LD maxRatio = 0, maxRatioStable = 0, maxError = 0, sumBound = 0;
+  int channels = 0;
+  for (int s = 0; s < kSetups; ++s) {
+    const LightingSetup<float> f = randomSetup(r);
+    const LightingSetup<LD> t = widen<LD>(f);
+    const LightingSetup<B> b = boundedSetup<FloatRounding>(f, t);
+    const Lighting<float> lf(f);
+    const Lighting<LD> lt(t);
+    lights += static_cast<int>(f.lights.size());
+    for (int k = 0; k < kPointsPerSetup; ++k) {
+      const Point p = randomPoint(r);
+      const LitColor<float> cf = lf.shade(p.position, p.normal, p.backFace);
+      const LitColor<LD> ct =
+          lt.shade(glm::vec<4, LD>(p.position), glm::vec<3, LD>(p.normal), p.backFace);
+      const LitColor<B> cb = errorBound<FloatRounding>(b, p.position, p.normal, p.backFace);
+      bool sampleUnstable = false;
+      for (int c = 0; c < 8; ++c) {
+        const float vf = c < 4 ? cf.primary[c] : cf.secondary[c - 4];
+        const LD vt = c < 4 ? ct.primary[c] : ct.secondary[c - 4];
+        const B vb = c < 4 ? cb.primary[c] : cb.secondary[c - 4];
+        // The bound runs the long double operations themselves.
+        ASSERT_EQ(vb.value, vt) << "setup " << s << " point " << k << " channel " << c;
+        const LD error = std::fabs(static_cast<LD>(vf) - vt);
+        ASSERT_LE(error, vb.error) << "setup " << s << " point " << k << " channel " << c
+                                   << ": float " << vf << ", long double "
+                                   << static_cast<double>(vt) << ", bound "
+                                   << static_cast<double>(vb.error);
+        sampleUnstable = sampleUnstable || vb.unstable;
+        maxError = std::max(maxError, error);
+        if (vb.error > 0) {
+          const LD ratio = error / vb.error;
+          maxRatio = std::max(maxRatio, ratio);
+          if (!vb.unstable) {
+            maxRatioStable = std::max(maxRatioStable, ratio);
+            sumBound += vb.error;
+            ++channels;
+          }
+        }
+      }
+      unstable += sampleUnstable ? 1 : 0;
+      ++samples;
+    }
+  }
+  std::ostringstream summary;
+  summary << "seed " << kSeed << ": " << samples << " samples, " << lights << " lights over "
+          << kSetups << " setups; max |float - long double| " << static_cast<double>(maxError)
+          << "; max error/bound " << static_cast<double>(maxRatio) << " (stable samples "
+          << static_cast<double>(maxRatioStable) << "); mean stable bound "
+          << static_cast<double>(sumBound / std::max(channels, 1)) << "; unstable samples "
+          << unstable;
+  std::cout << summary.str() << "\n";
+  RecordProperty("summary", summary.str());
+  EXPECT_LE(maxRatio, 1.0L);
+  // The bound is not vacuous: somewhere the float error comes within a factor 20 of it
+  // (measured: see docs/lighting.md).
+  EXPECT_GE(maxRatioStable, 0.05L);
+  // Discontinuities straddled by the bound are rare under this distribution.
+  EXPECT_LT(unstable, samples / 20);
+}
+
+}  // namespace
+}  // namespace lightlab::reference
