@@ -38,10 +38,10 @@ int runCompare(const CompareArgs& a) {
     return kExitBadInput;
   }
   selectDriver(a.driver);
-  SceneComparison c = compareScene(*scene, o);
-  std::cout << summary(c);
-  nlohmann::json j = toJson(c);
-  j["scene_hash"] = sceneHash(text);
+  compare::SceneResult c = compareScene(*scene, o);
+  c.sceneHash = sceneHash(text);
+  std::cout << compare::summary(c);
+  const nlohmann::json j = compare::toJson(c);
   const std::string path = (std::filesystem::path(a.out) / scene->name / "compare.json").string();
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
   if (auto e = image::writeFileAtomic(path, j.dump(2) + "\n"); !e.empty()) {

@@ -3,7 +3,7 @@
 #include "common.h"
 
 #include "builtin_scenes.h"
-#include "html.h"
+#include "compare/report.h"
 #include "image/atomic_file.h"
 #include "scene/mesh.h"
 
@@ -37,30 +37,32 @@ struct Entry {
 
 std::string indexHtml(const std::vector<Entry>& entries, const std::string& renderer) {
   std::ostringstream h;
-  h << htmlHead("lightlab gallery")
+  h << compare::htmlHead("lightlab gallery")
     << "<h1>lightlab gallery</h1>\n<p class=sub>Every scene of the lecture on local "
        "illumination (chapter 7), rendered by genuine OpenGL fixed-function lighting: "
-    << htmlEscape(renderer)
+    << compare::htmlEscape(renderer)
     << ". PNG from an RGBA8 render, EXR from an RGBA32F render; values "
        "are linear.</p>\n<div class=grid>\n";
   for (const Entry& e : entries) {
     const scene::Scene& s = *e.scene;
-    h << "<figure id='" << htmlEscape(s.name) << "'>";
+    h << "<figure id='" << compare::htmlEscape(s.name) << "'>";
     if (e.rendered)
-      h << "<a href='" << htmlEscape(s.name) << ".png'><img src='" << htmlEscape(s.name)
-        << ".png' alt='" << htmlEscape(s.info.title) << "' width=256></a>";
+      h << "<a href='" << compare::htmlEscape(s.name) << ".png'><img src='"
+        << compare::htmlEscape(s.name) << ".png' alt='" << compare::htmlEscape(s.info.title)
+        << "' width=256></a>";
     else
-      h << "<div class=missing>" << htmlEscape(e.note) << "</div>";
-    h << "<figcaption><b>" << htmlEscape(s.info.title.empty() ? s.name : s.info.title) << "</b>";
+      h << "<div class=missing>" << compare::htmlEscape(e.note) << "</div>";
+    h << "<figcaption><b>" << compare::htmlEscape(s.info.title.empty() ? s.name : s.info.title)
+      << "</b>";
     if (!s.info.lecture.empty())
-      h << " <span class=sec>§" << htmlEscape(s.info.lecture) << "</span>";
-    h << "<br><code>" << htmlEscape(s.name) << "</code>";
+      h << " <span class=sec>§" << compare::htmlEscape(s.info.lecture) << "</span>";
+    h << "<br><code>" << compare::htmlEscape(s.name) << "</code>";
     if (e.rendered)
-      h << " · <a href='" << htmlEscape(s.name) << ".exr'>exr</a> · " << e.triangles
-        << " triangles · " << formatMs(e.seconds);
-    h << "<p>" << htmlEscape(s.info.notice) << "</p></figcaption></figure>\n";
+      h << " · <a href='" << compare::htmlEscape(s.name) << ".exr'>exr</a> · " << e.triangles
+        << " triangles · " << compare::formatMs(e.seconds);
+    h << "<p>" << compare::htmlEscape(s.info.notice) << "</p></figcaption></figure>\n";
   }
-  h << "</div>\n" << htmlFoot();
+  h << "</div>\n" << compare::htmlFoot();
   return h.str();
 }
 

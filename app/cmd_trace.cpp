@@ -2,7 +2,6 @@
 #include "common.h"
 
 #include "gl/driver.h"
-#include "html.h"
 #include "image/atomic_file.h"
 #include "scene/prepared.h"
 

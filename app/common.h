@@ -71,6 +71,8 @@ Runner addGallery(CLI::App& app);
 Runner addCheck(CLI::App& app);
 Runner addInfo(CLI::App& app);
 Runner addCompare(CLI::App& app);
+Runner addWindow(CLI::App& app);
+Runner addConform(CLI::App& app);
 
 }  // namespace lightlab::app
 

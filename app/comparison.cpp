@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 
 namespace lightlab::app {
 namespace {
@@ -67,17 +66,11 @@ double heatScale(const compare::Comparison& c) {
 
 }  // namespace
 
-bool SceneComparison::pass() const {
-  if (!error.empty()) return false;
-  for (const auto& l : levels)
-    if (!l.comparison.pass) return false;
-  return true;
-}
-
-SceneComparison compareScene(const scene::Scene& sceneIn, const CompareOptions& options) {
-  SceneComparison out;
+compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOptions& options) {
+  compare::SceneResult out;
   out.scene = sceneIn.name;
   out.title = sceneIn.info.title;
+  out.notice = sceneIn.info.notice;
   if (auto refusals = scene::glRefusals(sceneIn); !refusals.empty()) {
     out.error = "GL cannot render this scene (target = \"reference\"): " + refusals.front();
     out.exitCode = kExitBadInput;
@@ -99,7 +92,7 @@ SceneComparison compareScene(const scene::Scene& sceneIn, const CompareOptions& 
     out.exitCode = glFloat.exitCode;
     return out;
   }
-  out.context = glFloat.context;
+  out.provenance = provenanceOf(glFloat.context);
   const bool yDown = true;  // OSMesa's buffer (gl::Backend::yDown)
 
   compare::Coverage coverage;
@@ -131,16 +124,17 @@ SceneComparison compareScene(const scene::Scene& sceneIn, const CompareOptions& 
       std::count(classes.begin(), classes.end(), compare::PixelClass::CoverageMismatch));
 
   if (wants(options, "raster-float")) {
-    LevelResult l;
+    compare::LevelResult l;
     l.level = "raster-float";
     l.what = "GL RGBA32F render against the reference in float, pixel by pixel";
     l.comparison = compare::compareImages(glFloat.color, ref.color, classes,
                                           compare::rasterFloatTolerance(profile), 1.0);
     l.glSeconds = glFloatSeconds;
     l.referenceSeconds = refFloatSeconds;
+    l.heatmapScale = heatScale(l.comparison);
     if (options.writeImages)
-      if (auto e = writeLevelImages(dir, l.level, glFloat.color, ref.color, classes,
-                                    heatScale(l.comparison), false, l.images);
+      if (auto e = writeLevelImages(dir, l.level, glFloat.color, ref.color, classes, l.heatmapScale,
+                                    false, l.images);
           !e.empty()) {
         out.error = e;
         out.exitCode = kExitBadInput;
@@ -164,7 +158,7 @@ SceneComparison compareScene(const scene::Scene& sceneIn, const CompareOptions& 
     t0 = Clock::now();
     reference::RenderOutput<float> ref8 = reference::render<float>(sceneIn, prepared, ro8);
     const double ref8Seconds = since(t0);
-    LevelResult l;
+    compare::LevelResult l;
     l.level = "raster-rgba8";
     l.what = "GL RGBA8 render against the reference's RGBA8 conversion, in 8-bit levels";
     l.comparison = compare::compareImages(gl8.color, ref8.color, classes,
@@ -186,102 +180,18 @@ SceneComparison compareScene(const scene::Scene& sceneIn, const CompareOptions& 
   return out;
 }
 
-nlohmann::json toJson(const compare::Comparison& c) {
-  using nlohmann::json;
-  auto metrics = [](const compare::Metrics& m) {
-    json j = {{"pixels", m.pixels},
-              {"max_abs", m.maxAbs},
-              {"mean_abs", m.meanAbs},
-              {"rms", m.rms},
-              {"psnr_db", std::isfinite(m.psnr) ? json(m.psnr) : json("inf")},
-              {"values_over_threshold", m.valuesOverThreshold},
-              {"exact_pixels", m.exactPixels},
-              {"within_1_unit_pixels", m.within1Pixels}};
-    if (m.worstX >= 0)
-      j["worst"] = {{"x", m.worstX},
-                    {"y", m.worstY},
-                    {"channel", "RGB"[m.worstChannel]},
-                    {"gl", m.worstGl},
-                    {"reference", m.worstReference}};
-    j["ulp_histogram"] = m.ulpHistogram;
-    return j;
-  };
-  json parts = json::array();
-  for (const auto& p : c.tolerance.parts)
-    parts.push_back({{"name", p.name}, {"value", p.value}, {"derivation", p.derivation}});
-  json classes;
-  for (int k = 0; k < compare::kPixelClassCount; ++k)
-    classes[compare::name(compare::PixelClass(k))] = c.classCounts[std::size_t(k)];
-  return {{"verdict", c.verdict},
-          {"pass", c.pass},
-          {"size", {c.width, c.height}},
-          {"classes", classes},
-          {"interior", metrics(c.interior)},
-          {"edge", metrics(c.edge)},
-          {"unstable", metrics(c.unstable)},
-          {"tolerance",
-           {{"unit", c.tolerance.unit},
-            {"threshold", c.tolerance.threshold()},
-            {"fail_fraction", c.tolerance.failFraction},
-            {"parts", parts}}}};
-}
-
-nlohmann::json provenanceJson(const gl::ContextInfo& context) {
+compare::Provenance provenanceOf(const gl::ContextInfo& context) {
   const char* threads = std::getenv("LP_NUM_THREADS");
-  return {{"GL_RENDERER", context.renderer},
-          {"GL_VERSION", context.version},
-          {"GL_VENDOR", context.vendor},
-          {"backend", context.backend},
-          {"lightlab_commit", LIGHTLAB_COMMIT},
-          {"lightlab_version", LIGHTLAB_VERSION},
-          {"cpu", cpuFeatures()},
-          {"LP_NUM_THREADS", threads ? threads : "(unset: llvmpipe uses every core)"}};
-}
-
-nlohmann::json toJson(const SceneComparison& c) {
-  nlohmann::json levels = nlohmann::json::array();
-  for (const auto& l : c.levels) {
-    nlohmann::json j = toJson(l.comparison);
-    j["level"] = l.level;
-    j["what"] = l.what;
-    j["gl_seconds"] = l.glSeconds;
-    j["reference_seconds"] = l.referenceSeconds;
-    j["images"] = l.images;
-    levels.push_back(j);
-  }
-  return {{"scene", c.scene},
-          {"title", c.title},
-          {"pass", c.pass()},
-          {"error", c.error},
-          {"coverage_mismatches", c.coverageMismatches},
-          {"levels", levels},
-          {"provenance", provenanceJson(c.context)}};
-}
-
-std::string summary(const SceneComparison& c) {
-  std::ostringstream s;
-  if (!c.error.empty()) {
-    s << c.scene << ": ERROR: " << c.error << "\n";
-    return s.str();
-  }
-  s << c.scene << ": " << (c.pass() ? "PASS" : "FAIL")
-    << "  (coverage mismatches: " << c.coverageMismatches << ")\n";
-  for (const auto& l : c.levels) {
-    const auto& m = l.comparison.interior;
-    char line[512];
-    std::snprintf(line, sizeof line,
-                  "  %-13s %-4s interior %zu px: max %.3g (threshold %.3g %s), mean %.3g, "
-                  "over %zu",
-                  l.level.c_str(), l.comparison.pass ? "PASS" : "FAIL", m.pixels, m.maxAbs,
-                  l.comparison.tolerance.threshold(), l.comparison.tolerance.unit.c_str(),
-                  m.meanAbs, m.valuesOverThreshold);
-    s << line;
-    if (m.worstX >= 0)
-      s << "; worst (" << m.worstX << ", " << m.worstY << ") "
-        << "RGB"[m.worstChannel] << " GL " << m.worstGl << " reference " << m.worstReference;
-    s << "\n";
-  }
-  return s.str();
+  compare::Provenance p;
+  p.fields = {{"GL_RENDERER", context.renderer},
+              {"GL_VERSION", context.version},
+              {"GL_VENDOR", context.vendor},
+              {"backend", context.backend},
+              {"lightlab commit", LIGHTLAB_COMMIT},
+              {"lightlab version", LIGHTLAB_VERSION},
+              {"CPU features", cpuFeatures()},
+              {"LP_NUM_THREADS", threads ? threads : "unset (llvmpipe uses every core)"}};
+  return p;
 }
 
 }  // namespace lightlab::app

@@ -28,6 +28,10 @@ int main(int argc, char** argv) {
       addGallery);
   add("compare", "GL against the reference, pixel by pixel: images, heatmaps, JSON, PASS/FAIL",
       addCompare);
+  add("conform", "compare over the gallery (or the given scenes): HTML and JSON report",
+      addConform);
+  add("window", "the interactive window: the picture and its GL calls, every value live",
+      addWindow);
   add("check", "validate scene files without any GL", addCheck);
   add("info", "GL renderers found, versions, backends and libraries", addInfo);
 

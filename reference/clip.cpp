@@ -6,9 +6,9 @@ namespace {
 
 // draw_context.c: the six view-volume planes, as (a, b, c, d) with a·x + b·y + c·z + d·w ≥ 0
 // inside ("yes these are correct", near is z ≥ −w).
-constexpr float kPlanes[kFrustumPlanes][4] = {
-    {-1.0f, 0.0f, 0.0f, 1.0f}, {1.0f, 0.0f, 0.0f, 1.0f}, {0.0f, -1.0f, 0.0f, 1.0f},
-    {0.0f, 1.0f, 0.0f, 1.0f},  {0.0f, 0.0f, 1.0f, 1.0f}, {0.0f, 0.0f, -1.0f, 1.0f}};
+constexpr float kPlanes[kFrustumPlanes][4] = {{-1.0f, 0.0f, 0.0f, 1.0f}, {1.0f, 0.0f, 0.0f, 1.0f},
+                                              {0.0f, -1.0f, 0.0f, 1.0f}, {0.0f, 1.0f, 0.0f, 1.0f},
+                                              {0.0f, 0.0f, 1.0f, 1.0f},  {0.0f, 0.0f, -1.0f, 1.0f}};
 
 }  // namespace
 

@@ -4,8 +4,9 @@
 // The float path mirrors Mesa 22.3's fixed-function vertex program (ffvertex_prog.c and the
 // CPU-side constants of light.c / prog_statevars.c; facts in shared/LLVMPIPE.md): normalize as
 // dot, 1/sqrt, multiply; three-term dots summed ((z·z' + y·y') + x·x'); products of light and
-// material colours formed first (STATE_LIGHTPROD); VP = P − V and dist from 1/sqrt;
-// attenuation 1 / (k · (r·d, d, d²)) from the reciprocals; per light ambient, then diffuse,
+// material colours formed first (STATE_LIGHTPROD); VP = P − V normalized by 1/sqrt;
+// attenuation 1 / (k · (r·d, d, d²)) with d = sqrt(VP·VP), d² = VP·VP and r·d = (1/d)·d ≈ 1
+// (measured, see distanceAttenuation); per light ambient, then diffuse,
 // then specular; multiply and add never fused (the build uses -ffp-contract=off). The same
 // code in long double is the truth the float path and GL are judged against.
 //
@@ -73,8 +74,8 @@ struct ScalarOps {
   static T maxZero(T x) { return x > T(0) ? x : T(0); }  // the ⊙ operator: max(dot, 0)
   // The [0, 1] clamp of the lit colours (§2.14.6, Clamping or Masking); −0 and NaN give +0.
   static T clampUnit(T x) { return x > T(0) ? (x < T(1) ? x : T(1)) : T(0); }
-  static T ifPositive(T x, T a) { return x > T(0) ? a : T(0); }          // f_i switch
-  static T ifAtLeast(T x, T c, T a) { return x >= c ? a : T(0); }        // spot cone test
+  static T ifPositive(T x, T a) { return x > T(0) ? a : T(0); }    // f_i switch
+  static T ifAtLeast(T x, T c, T a) { return x >= c ? a : T(0); }  // spot cone test
 };
 
 namespace lighting_detail {
@@ -82,7 +83,8 @@ namespace lighting_detail {
 template <class T>
 using V3 = glm::vec<3, T>;
 
-// DP3 as llvmpipe sums it: ((z·z' + y·y') + x·x') (LLVMPIPE.md).
+// DP3 as llvmpipe sums it: ((z·z' + y·y') + x·x') (LLVMPIPE.md; measured bit-exact).
+// softpipe sums ((x·x' + y·y') + z·z') (measured; docs/lighting.md).
 template <class T>
 T dotGpu(const V3<T>& a, const V3<T>& b) {
   return (a.z * b.z + a.y * b.y) + a.x * b.x;
@@ -177,9 +179,9 @@ template <class T>
 struct CompiledLight {
   LightKind kind = LightKind::Directional;       // from the key: what the kernel computes
   LightKind valueKind = LightKind::Directional;  // from the values: what shadeGeneric decides
-  lighting_detail::V3<T> position;      // P_pli / w (light.c: wInv = 1/w, then multiply)
-  lighting_detail::V3<T> direction;     // w = 0: normalize(P) (STATE_LIGHT_POSITION_NORMALIZED)
-  lighting_detail::V3<T> halfInfinite;  // w = 0, infinite viewer: normalize(VP + (0,0,1))
+  lighting_detail::V3<T> position;               // P_pli / w (light.c: wInv = 1/w, then multiply)
+  lighting_detail::V3<T> direction;      // w = 0: normalize(P) (STATE_LIGHT_POSITION_NORMALIZED)
+  lighting_detail::V3<T> halfInfinite;   // w = 0, infinite viewer: normalize(VP + (0,0,1))
   lighting_detail::V3<T> spotDirection;  // ŝ_dli = normalize(s_dli) (_NormSpotDirection)
   lighting_detail::V3<T> k;              // k0, k1, k2
   T cosCutoff{}, spotExponent{};
@@ -187,16 +189,16 @@ struct CompiledLight {
   struct Products {
     lighting_detail::V3<T> ambient, diffuse, specular;  // a_cli·a_cm, d_cli·d_cm, s_cli·s_cm
   };
-  std::array<Products, 2> side;  // front, back
+  std::array<Products, 2> side;       // front, back
   std::array<bool, 2> hasSpecular{};  // the specular product is non-zero (front, back)
 };
 
 template <class T>
 struct CompiledSide {
   lighting_detail::V3<T> emission, sceneAmbient;  // e_cm, a_cm·a_cs (for terms())
-  lighting_detail::V3<T> sceneColor;  // a_cs·a_cm + e_cm (STATE_LIGHTMODEL_SCENECOLOR)
-  T alpha{};                          // d_cm alpha, clamped
-  T shininess{};                      // s_rm
+  lighting_detail::V3<T> sceneColor;              // a_cs·a_cm + e_cm (STATE_LIGHTMODEL_SCENECOLOR)
+  T alpha{};                                      // d_cm alpha, clamped
+  T shininess{};                                  // s_rm
 };
 
 // The equation compiled for one setup: build once per object, shade every vertex.
@@ -235,8 +237,8 @@ class Lighting {
                      V3& col0, V3& specular);
   static Kernel pick(LightKind kind, bool localViewer, bool specular);
   template <bool Record>
-  LitColor<T> generic(const glm::vec<4, T>& eyePos, const glm::vec<3, T>& eyeNormal,
-                      bool backFace, Terms<T>* terms) const;
+  LitColor<T> generic(const glm::vec<4, T>& eyePos, const glm::vec<3, T>& eyeNormal, bool backFace,
+                      Terms<T>* terms) const;
   Vertex vertex(const glm::vec<4, T>& eyePos, const glm::vec<3, T>& eyeNormal, bool backFace,
                 bool needEyeHat) const;
   LitColor<T> finish(const V3& col0, const V3& col1, int side) const;
@@ -340,8 +342,7 @@ Bounded<M> operator*(const Bounded<M>& a, const Bounded<M>& b) {
   if (exactZero(a) || exactZero(b)) return {v, 0.0L, u};
   if (exactUnit(a)) return {v, b.error, u};
   if (exactUnit(b)) return {v, a.error, u};
-  const long double prop =
-      absl(a.value) * b.error + absl(b.value) * a.error + a.error * b.error;
+  const long double prop = absl(a.value) * b.error + absl(b.value) * a.error + a.error * b.error;
   return {v, M::unit * absl(v) + (1.0L + M::unit) * prop + M::underflow, u};
 }
 // z = x/y: |ẑ − z| ≤ u|z| + (1 + u)(e_x + |z|e_y)/(|y| − e_y) + η, unbounded when e_y ≥ |y|.
@@ -465,6 +466,18 @@ T spotFactor(const V3<T>& vp, const CompiledLight<T>& light) {
   return Ops::ifAtLeast(d, light.cosCutoff, Ops::pow(Ops::maxZero(d), light.spotExponent));
 }
 
+// att_i = 1/(k0 + k1·d + k2·d²) (eq. 2.4, p. 62). Mesa's program is RCP d ← RSQ, MUL (r·d,
+// d, d·d), DP3 with k, RCP; NIR then folds rcp(rsq(x)) into sqrt(x) and sqrt(x)·sqrt(x) into x,
+// so llvmpipe computes d = sqrt(VP·VP), d² = VP·VP, r·d = rsq·d (≈ 1, not exactly), summed
+// ((k2·d² + k1·d) + k0·rd). Measured bit-exact against llvmpipe 22.3.6 (docs/lighting.md);
+// shared/LLVMPIPE.md's d = 1/rsq, d² = d·d is the program before NIR and misses 1 in 5.
+template <class T>
+T distanceAttenuation(const V3<T>& k, T distanceSquared, T rsq) {
+  const T d = ScalarOps<T>::sqrt(distanceSquared);
+  const T rd = rsq * d;
+  return T(1) / ((k.z * distanceSquared + k.y * d) + k.x * rd);
+}
+
 }  // namespace lighting_detail
 
 template <class T>
@@ -485,10 +498,11 @@ Lighting<T>::Lighting(const LightingSetup<T>& setup) : key_(setup.key) {
   for (int s = 0; s < 2; ++s) {
     const MaterialT<T>& m = s == 0 ? setup.front : setup.back;
     CompiledSide<T>& side = sides_[static_cast<std::size_t>(s)];
-    side.emission = rgb(m.emission);                                // e_cm
+    side.emission = rgb(m.emission);                                   // e_cm
     side.sceneAmbient = mul(rgb(setup.sceneAmbient), rgb(m.ambient));  // a_cm·a_cs
-    side.sceneColor = V3(side.sceneAmbient.x + side.emission.x, side.sceneAmbient.y + side.emission.y,
-                         side.sceneAmbient.z + side.emission.z);
+    side.sceneColor =
+        V3(side.sceneAmbient.x + side.emission.x, side.sceneAmbient.y + side.emission.y,
+           side.sceneAmbient.z + side.emission.z);
     side.alpha = Ops::clampUnit(m.diffuse.w);  // A = alpha of d_cm (§2.14.1, p. 63)
     side.shininess = m.shininess;
   }
@@ -524,8 +538,8 @@ Lighting<T>::Lighting(const LightingSetup<T>& setup) : key_(setup.key) {
       prod.diffuse = mul(rgb(l.diffuse), rgb(m.diffuse));
       prod.specular = mul(rgb(l.specular), rgb(m.specular));
       const bool used = s == 0 || key_.twoSide;
-      const bool nonZero = prod.specular.x != T(0) || prod.specular.y != T(0) ||
-                           prod.specular.z != T(0);
+      const bool nonZero =
+          prod.specular.x != T(0) || prod.specular.y != T(0) || prod.specular.z != T(0);
       if (used && nonZero && !specular)
         throw std::invalid_argument("lighting: key.specular is false but light " +
                                     std::to_string(i) + " has a specular product");
@@ -550,11 +564,13 @@ void Lighting<T>::kernel(const CompiledLight<T>& light, const CompiledSide<T>& s
   constexpr bool kFactor = kSpot || kAttenuated;  // Mesa: `att` defined
   const auto& prod = light.side[static_cast<std::size_t>(v.side)];
 
-  V3 vp;     // VP_pli, unit
-  T rsq{};   // 1/||VP_pli||
+  V3 vp;                // VP_pli, unit
+  T distanceSquared{};  // ||VP_pli||²
+  T rsq{};              // 1/||VP_pli||
   if constexpr (kPositional) {
     const V3 d = sub(light.position, v.position);  // VP = P − V
-    rsq = rsqrt(dotGpu(d, d));
+    distanceSquared = dotGpu(d, d);
+    rsq = rsqrt(distanceSquared);
     vp = scale(d, rsq);
   } else {
     vp = light.direction;
@@ -570,12 +586,9 @@ void Lighting<T>::kernel(const CompiledLight<T>& light, const CompiledSide<T>& s
         spot = light.directionalSpot;  // spot_i applies to directional lights too (p. 63)
     }
     if constexpr (kAttenuated) {
-      // att_i = 1/(k0 + k1·d + k2·d²) (eq. 2.4, p. 62), as Mesa forms it: d = 1/rsq and k0
-      // multiplied by rsq·d, the dot summed ((k2·d² + k1·d) + k0·rd).
-      const T d = T(1) / rsq;
-      const T rd = rsq * d;
-      const T d2 = d * d;
-      const T distance = T(1) / ((light.k.z * d2 + light.k.y * d) + light.k.x * rd);
+      // att_i = 1/(k0 + k1·d + k2·d²) (eq. 2.4, p. 62), as llvmpipe evaluates it (measured,
+      // bit-exact): d = sqrt(VP·VP), d² = VP·VP, k0 times rsq·d, ((k2·d² + k1·d) + k0·rd).
+      const T distance = distanceAttenuation(light.k, distanceSquared, rsq);
       if constexpr (kSpot)
         att = distance * spot;
       else
@@ -654,8 +667,8 @@ LitColor<T> Lighting<T>::finish(const V3& col0, const V3& col1, int side) const 
   using Ops = ScalarOps<T>;
   // Clamped to [0, 1] (§2.14.6); c_sec = (0, 0, 0, 1) unless separate specular (p. 63).
   LitColor<T> r;
-  r.primary = glm::vec<4, T>(Ops::clampUnit(col0.x), Ops::clampUnit(col0.y),
-                             Ops::clampUnit(col0.z), sides_[static_cast<std::size_t>(side)].alpha);
+  r.primary = glm::vec<4, T>(Ops::clampUnit(col0.x), Ops::clampUnit(col0.y), Ops::clampUnit(col0.z),
+                             sides_[static_cast<std::size_t>(side)].alpha);
   if (key_.separateSpecular)
     r.secondary = glm::vec<4, T>(Ops::clampUnit(col1.x), Ops::clampUnit(col1.y),
                                  Ops::clampUnit(col1.z), T(1));
@@ -699,22 +712,19 @@ LitColor<T> Lighting<T>::generic(const glm::vec<4, T>& eyePos, const glm::vec<3,
     const LightKind kind = light.valueKind;  // decided from the values, not the key
     const auto& prod = light.side[static_cast<std::size_t>(v.side)];
     V3 vp = light.direction;
+    T distanceSquared(T(1));
     T rsq(T(1));
     if (isPositional(kind)) {
       const V3 d = sub(light.position, v.position);
-      rsq = rsqrt(dotGpu(d, d));
+      distanceSquared = dotGpu(d, d);
+      rsq = rsqrt(distanceSquared);
       vp = scale(d, rsq);
     }
     // Every factor; 1 where the light has none (multiplying by an exact 1 changes no bit).
     T spot(T(1));
     if (isSpot(kind)) spot = isPositional(kind) ? spotFactor(vp, light) : light.directionalSpot;
     T distance(T(1));
-    if (isAttenuated(kind)) {
-      const T d = T(1) / rsq;
-      const T rd = rsq * d;
-      const T d2 = d * d;
-      distance = T(1) / ((light.k.z * d2 + light.k.y * d) + light.k.x * rd);
-    }
+    if (isAttenuated(kind)) distance = distanceAttenuation(light.k, distanceSquared, rsq);
     const T att = isAttenuated(kind) ? (isSpot(kind) ? distance * spot : distance) : spot;
     const T nDotVP = dotGpu(v.normal, vp);
     const T diffuse = Ops::maxZero(nDotVP) * att;
@@ -726,8 +736,7 @@ LitColor<T> Lighting<T>::generic(const glm::vec<4, T>& eyePos, const glm::vec<3,
     else
       h = light.halfInfinite;
     const T nDotH = dotGpu(v.normal, h);
-    const T specularPower =
-        Ops::ifPositive(nDotVP, Ops::pow(Ops::maxZero(nDotH), side.shininess));
+    const T specularPower = Ops::ifPositive(nDotVP, Ops::pow(Ops::maxZero(nDotH), side.shininess));
     const T power = specularPower * att;
     mad(col0, att, prod.ambient);
     mad(col0, diffuse, prod.diffuse);
@@ -750,8 +759,8 @@ LitColor<T> Lighting<T>::generic(const glm::vec<4, T>& eyePos, const glm::vec<3,
 }
 
 template <class T>
-LitColor<T> Lighting<T>::shadeGeneric(const glm::vec<4, T>& eyePos,
-                                      const glm::vec<3, T>& eyeNormal, bool backFace) const {
+LitColor<T> Lighting<T>::shadeGeneric(const glm::vec<4, T>& eyePos, const glm::vec<3, T>& eyeNormal,
+                                      bool backFace) const {
   return generic<false>(eyePos, eyeNormal, backFace, nullptr);
 }
 

@@ -23,8 +23,8 @@ struct LightEye {
   glm::vec<4, T> diffuse{T(0), T(0), T(0), T(1)};
   glm::vec<4, T> specular{T(0), T(0), T(0), T(1)};
   T spotExponent{T(0)};
-  T spotCutoff{T(180)};     // degrees; 180: no spot
-  T spotCosCutoff{T(-1)};   // cos(spotCutoff), see spotCosCutoff() below
+  T spotCutoff{T(180)};                          // degrees; 180: no spot
+  T spotCosCutoff{T(-1)};                        // cos(spotCutoff), see spotCosCutoff() below
   glm::vec<3, T> attenuation{T(1), T(0), T(0)};  // k0, k1, k2
 };
 
@@ -100,8 +100,7 @@ LightEye<T> convertLight(const LightEye<float>& f) {
       glm::vec<3, T>(T(f.spotDirection.x), T(f.spotDirection.y), T(f.spotDirection.z));
   l.ambient = glm::vec<4, T>(T(f.ambient.x), T(f.ambient.y), T(f.ambient.z), T(f.ambient.w));
   l.diffuse = glm::vec<4, T>(T(f.diffuse.x), T(f.diffuse.y), T(f.diffuse.z), T(f.diffuse.w));
-  l.specular =
-      glm::vec<4, T>(T(f.specular.x), T(f.specular.y), T(f.specular.z), T(f.specular.w));
+  l.specular = glm::vec<4, T>(T(f.specular.x), T(f.specular.y), T(f.specular.z), T(f.specular.w));
   l.spotExponent = T(f.spotExponent);
   l.spotCutoff = T(f.spotCutoff);
   l.spotCosCutoff = spotCosCutoff<T>(f.spotCutoff);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <type_traits>
 
 namespace lightlab::reference {
 
@@ -58,7 +59,8 @@ struct PixelBox {
 // and it lies in the bounding box.
 struct EdgeFunctions {
   std::array<std::int64_t, 3> c{};  // at pixel (0, 0), tie bias included
-  std::array<std::int64_t, 3> dcdx{}, dcdy{};  // per 1/256 pixel: value = c − 256·dcdx·px + 256·dcdy·py
+  std::array<std::int64_t, 3> dcdx{},
+      dcdy{};    // per 1/256 pixel: value = c − 256·dcdx·px + 256·dcdy·py
   PixelBox box;  // llvmpipe's bounding box (before intersection with the framebuffer)
 
   bool covers(int px, int py) const {
@@ -108,17 +110,23 @@ void forEachCoveredPixel(const EdgeFunctions& edges, int width, int height, F&& 
   }
 }
 
-// Fused multiply-add in T (std::fma for the three floating types).
+// llvmpipe's fmuladd: fused on an FMA host. Fused in float (to land on llvmpipe's bits) and
+// double (hardware); long double, the truth, multiplies and adds (x87 has no fused operation
+// and fmal is emulated, ~50 times slower): the extra rounding is 2^-64 relative.
 template <class T>
 T fusedMultiplyAdd(T a, T b, T c) {
-  return std::fma(a, b, c);
+  if constexpr (std::is_same_v<T, long double>) {
+    return a * b + c;
+  } else {
+    return std::fma(a, b, c);
+  }
 }
 
 // lp_state_setup.c init_args: per-triangle terms shared by every attribute plane, computed in T
 // from the unsnapped float window positions (in float this is llvmpipe's arithmetic exactly).
 template <class T>
 struct PlaneSetup {
-  T x0Center{}, y0Center{};  // v0 relative to the pixel centre (x − 0.5)
+  T x0Center{}, y0Center{};                      // v0 relative to the pixel centre (x − 0.5)
   T dx01Ooa{}, dy01Ooa{}, dx20Ooa{}, dy20Ooa{};  // edge deltas over the area
 };
 

@@ -1,20 +1,15 @@
 #include "reference/renderer.h"
 
 #include "reference/clip.h"
+#include "reference/lighting.h"
 #include "reference/transform.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
-
-// The lighting equation is another engineer's work in progress: render<T> uses it once its
-// implementation header is there, and says so in RenderOutput::error until then.
-#if __has_include("reference/lighting_impl.h")
-#include "reference/lighting.h"
-#define LIGHTLAB_HAVE_LIGHTING 1
-#else
-#define LIGHTLAB_HAVE_LIGHTING 0
-#endif
+#include <thread>
+#include <utility>
 
 namespace lightlab::reference {
 
@@ -51,10 +46,10 @@ struct PerspectivePlanes {
 
   template <class Get>
   void build(const PlaneSetup<T>& s, const std::array<const Attributes<T>*, 3>& a,
-             const std::array<T, 3>& invW, Get&& get) {
-    for (int k = 0; k < N; ++k) {
-      planes[k] = makePlane(s, get(*a[0], k) * invW[0], get(*a[1], k) * invW[1],
-                            get(*a[2], k) * invW[2]);
+             const std::array<T, 3>& invW, Get&& get, int count) {
+    for (int k = 0; k < count && k < N; ++k) {
+      planes[k] =
+          makePlane(s, get(*a[0], k) * invW[0], get(*a[1], k) * invW[1], get(*a[2], k) * invW[2]);
     }
   }
   T at(int k, int px, int py, T oneOverW) const { return planes[k].at(px, py) * oneOverW; }
@@ -68,6 +63,12 @@ glm::vec<4, T> fragmentColor(const ShadedColor<T>& c, bool separateSpecular) {
   return glm::vec<4, T>(c.primary.x + c.secondary.x, c.primary.y + c.secondary.y,
                         c.primary.z + c.secondary.z, c.primary.w);
 }
+
+// Rows [begin, end) of llvmpipe's buffer: each thread owns a band, and draws every triangle
+// in order into it, so the result does not depend on the number of threads.
+struct Band {
+  int begin = 0, end = 0;
+};
 
 template <class T>
 class Rasterizer {
@@ -84,61 +85,73 @@ class Rasterizer {
 
   bool phong() const { return shade_ == scene::Shade::Phong; }
   bool twoSide() const { return twoSide_; }
+  bool separateSpecular() const { return separate_; }
   const Viewport& viewport() const { return viewport_; }
 
   // One triangle as llvmpipe's setup receives it (after clipping), `provoking` the original
-  // triangle's last vertex (flat shading).
-  void triangle(const PolygonVertex<Attributes<T>>& p0, const PolygonVertex<Attributes<T>>& p1,
-                const PolygonVertex<Attributes<T>>& p2, const Attributes<T>& provoking,
-                std::int32_t object, std::int32_t meshTriangle) {
+  // triangle's last vertex (flat shading); only the pixels of `band` are written. Returns the
+  // number of fragments that passed the depth test.
+  std::size_t triangle(const PolygonVertex<Attributes<T>>& p0,
+                       const PolygonVertex<Attributes<T>>& p1,
+                       const PolygonVertex<Attributes<T>>& p2, const Attributes<T>& provoking,
+                       std::int32_t object, std::int32_t meshTriangle, Band band) {
+    const std::optional<SetupTriangle> setup = setupTriangle(
+        p0.window, p1.window, p2.window, options_.yDown, options_.yDown, options_.cull);
+    if (!setup) return 0;
+    EdgeFunctions edges = setup->edges;
+    edges.box.y0 = std::max(edges.box.y0, band.begin);
+    edges.box.y1 = std::min(edges.box.y1, band.end - 1);
+    if (edges.box.empty()) return 0;
     const std::array<const PolygonVertex<Attributes<T>>*, 3> input{&p0, &p1, &p2};
-    const std::optional<SetupTriangle> setup =
-        setupTriangle(p0.window, p1.window, p2.window, options_.yDown, options_.yDown,
-                      options_.cull);
-    if (!setup) return;
     std::array<const PolygonVertex<Attributes<T>>*, 3> v;
     for (int i = 0; i < 3; ++i) v[i] = input[setup->order[i]];
     const bool front = setup->frontFacing;
     const int side = twoSide_ && !front ? 1 : 0;  // lp_twoside: the back colour when facing back
 
     // Depth: float, as llvmpipe (position slot of the setup, linear in window space).
-    const PlaneSetup<float> geometry = makePlaneSetup<float>(v[0]->window, v[1]->window,
-                                                             v[2]->window);
-    const Plane<float> zPlane =
-        makePlane(geometry, v[0]->window.z, v[1]->window.z, v[2]->window.z);
+    const PlaneSetup<float> geometry =
+        makePlaneSetup<float>(v[0]->window, v[1]->window, v[2]->window);
+    const Plane<float> zPlane = makePlane(geometry, v[0]->window.z, v[1]->window.z, v[2]->window.z);
 
     // Attributes: in T, from the same float positions.
     const PlaneSetup<T> s = makePlaneSetup<T>(v[0]->window, v[1]->window, v[2]->window);
-    const std::array<T, 3> invW{T(v[0]->window.invW), T(v[1]->window.invW),
-                                T(v[2]->window.invW)};
+    const std::array<T, 3> invW{T(v[0]->window.invW), T(v[1]->window.invW), T(v[2]->window.invW)};
     const Plane<T> wPlane = makePlane(s, invW[0], invW[1], invW[2]);
     const std::array<const Attributes<T>*, 3> a{&v[0]->attributes, &v[1]->attributes,
                                                 &v[2]->attributes};
     const bool flat = shade_ == scene::Shade::Flat;
     const bool interpolateColor = shade_ == scene::Shade::Smooth;
+    const int colorPlanes = separate_ ? 8 : 4;  // the secondary colour only where it is added
     PerspectivePlanes<T, 8> color;
     if (interpolateColor) {
-      color.build(s, a, invW, [side](const Attributes<T>& x, int k) {
-        return k < 4 ? x.color[side].primary[k] : x.color[side].secondary[k - 4];
-      });
+      color.build(
+          s, a, invW,
+          [side](const Attributes<T>& x, int k) {
+            return k < 4 ? x.color[side].primary[k] : x.color[side].secondary[k - 4];
+          },
+          colorPlanes);
     }
     PerspectivePlanes<T, 6> surface;
     if (keepSurface_) {
-      surface.build(s, a, invW, [](const Attributes<T>& x, int k) {
-        return k < 3 ? x.eyePosition[k] : x.eyeNormal[k - 3];
-      });
+      surface.build(
+          s, a, invW,
+          [](const Attributes<T>& x, int k) {
+            return k < 3 ? x.eyePosition[k] : x.eyeNormal[k - 3];
+          },
+          6);
     }
     const glm::vec<4, T> flatColor = fragmentColor(provoking.color[side], separate_);
 
     const int width = out_.width, height = out_.height;
-    forEachCoveredPixel(setup->edges, width, height, [&](int px, int py) {
+    std::size_t fragments = 0;
+    forEachCoveredPixel(edges, width, height, [&](int px, int py) {
       const std::uint32_t z = depthToUnorm24(zPlane.at(px, py));
       const std::size_t i = out_.index(px, options_.yDown ? py : height - 1 - py);
       if (options_.depthTest) {
         if (!(z < out_.depth[i])) return;  // GL_LESS
         out_.depth[i] = z;
       }
-      ++out_.fragments;
+      ++fragments;
       out_.object[i] = object;
       out_.triangle[i] = meshTriangle;
       out_.frontFacing[i] = front ? 1 : 0;
@@ -148,9 +161,9 @@ class Rasterizer {
         out_.colorT[i] = flatColor;
       } else if (interpolateColor) {
         ShadedColor<T> c;
-        for (int k = 0; k < 4; ++k) {
-          c.primary[k] = color.at(k, px, py, oneOverW);
-          c.secondary[k] = color.at(k + 4, px, py, oneOverW);
+        for (int k = 0; k < 4; ++k) c.primary[k] = color.at(k, px, py, oneOverW);
+        if (separate_) {
+          for (int k = 0; k < 4; ++k) c.secondary[k] = color.at(k + 4, px, py, oneOverW);
         }
         out_.colorT[i] = fragmentColor(c, separate_);
       }
@@ -164,6 +177,7 @@ class Rasterizer {
         out_.eyeNormal[i] = normalizeVector(normal);  // Phong: the interpolated normal, unit
       }
     });
+    return fragments;
   }
 
  private:
@@ -173,6 +187,27 @@ class Rasterizer {
   bool twoSide_ = false, separate_ = false, keepSurface_ = false;
   Viewport viewport_;
 };
+
+// Runs f(part, begin, end) over [0, count) split into `parts` contiguous ranges, one thread
+// each (the calling thread takes the first).
+template <class F>
+void parallelFor(int parts, std::size_t count, F&& f) {
+  parts = std::max(1, std::min<int>(parts, int(std::max<std::size_t>(count, 1))));
+  auto range = [&](int k) {
+    return std::pair<std::size_t, std::size_t>(count * std::size_t(k) / std::size_t(parts),
+                                               count * std::size_t(k + 1) / std::size_t(parts));
+  };
+  std::vector<std::thread> threads;
+  for (int k = 1; k < parts; ++k) {
+    threads.emplace_back([&, k] {
+      const auto [b, e] = range(k);
+      f(k, b, e);
+    });
+  }
+  const auto [b, e] = range(0);
+  f(0, b, e);
+  for (std::thread& t : threads) t.join();
+}
 
 }  // namespace
 
@@ -205,6 +240,8 @@ RenderOutput<T> renderWith(const scene::Scene& scene, const scene::PreparedScene
     out.eyePosition.assign(pixels, glm::vec<3, T>(T(0)));
     out.eyeNormal.assign(pixels, glm::vec<3, T>(T(0)));
   }
+  const int threads =
+      options.threads > 0 ? options.threads : std::max(1, int(std::thread::hardware_concurrency()));
 
   std::vector<PointShader<T>> objectShaders;
   objectShaders.reserve(prepared.objects.size());
@@ -213,6 +250,7 @@ RenderOutput<T> renderWith(const scene::Scene& scene, const scene::PreparedScene
   using Vertex = PolygonVertex<Attributes<T>>;
   std::vector<Vertex> vertices;
   std::vector<unsigned> masks;
+  std::vector<std::size_t> bandFragments(std::size_t(threads), 0);
   for (std::size_t o = 0; o < prepared.objects.size() && o < scene.objects.size(); ++o) {
     const scene::PreparedObject& object = prepared.objects[o];
     if (!object.mesh) continue;
@@ -223,56 +261,74 @@ RenderOutput<T> renderWith(const scene::Scene& scene, const scene::PreparedScene
         makeNormalTransform<T>(eyeFromObject, scene.render.normalize);
     const PointShader<T>& shader = objectShaders[o];
 
+    // Vertices: each transformed and lit once (GL lights each index of glDrawElements alike).
     vertices.assign(mesh.positions.size(), Vertex{});
     masks.assign(mesh.positions.size(), 0u);
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-      Vertex& v = vertices[i];
-      v.clip = clipPosition(clipFromObject, mesh.positions[i]);
-      v.window = toWindow(v.clip, raster.viewport());
-      masks[i] = clipMask(v.clip);
-      const glm::vec<4, T> eye = eyePosition<T>(eyeFromObject, mesh.positions[i]);
-      const glm::vec<3, T> normal = eyeNormal(normals, mesh.normals[i]);
-      v.attributes.eyePosition = glm::vec<3, T>(eye);
-      v.attributes.eyeNormal = normal;
-      if (!raster.phong()) {
-        v.attributes.color[0] = shader(eye, normal, false);
-        if (raster.twoSide()) v.attributes.color[1] = shader(eye, normal, true);
+    parallelFor(threads, mesh.positions.size(), [&](int, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        Vertex& v = vertices[i];
+        v.clip = clipPosition(clipFromObject, mesh.positions[i]);
+        v.window = toWindow(v.clip, raster.viewport());
+        masks[i] = clipMask(v.clip);
+        const glm::vec<4, T> eye = eyePosition<T>(eyeFromObject, mesh.positions[i]);
+        const glm::vec<3, T> normal = eyeNormal(normals, mesh.normals[i]);
+        v.attributes.eyePosition = glm::vec<3, T>(eye);
+        v.attributes.eyeNormal = normal;
+        if (!raster.phong()) {
+          v.attributes.color[0] = shader(eye, normal, false);
+          if (raster.twoSide()) v.attributes.color[1] = shader(eye, normal, true);
+        }
       }
-    }
+    });
 
+    // Triangles, in order, each thread on its band of rows.
     const auto lerp = [](const Attributes<T>& a, const Attributes<T>& b, float t) {
       return lerpAttributes(a, b, t);
     };
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      const std::uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1], i2 = mesh.indices[t + 2];
-      const auto triangleIndex = static_cast<std::int32_t>(t / 3);
-      const unsigned any = masks[i0] | masks[i1] | masks[i2];
-      if (any == 0) {
-        raster.triangle(vertices[i0], vertices[i1], vertices[i2], vertices[i2].attributes,
-                        static_cast<std::int32_t>(o), triangleIndex);
-        continue;
-      }
-      if ((masks[i0] & masks[i1] & masks[i2]) != 0) continue;  // outside one plane entirely
-      const std::vector<Vertex> polygon =
-          clipTriangle(vertices[i0], vertices[i1], vertices[i2], any, raster.viewport(), lerp);
-      // emit_poly: (p[i−1], p[i], p[0]); copy_flat gives p[0] the provoking vertex's colours.
-      for (std::size_t k = 2; k < polygon.size(); ++k) {
-        raster.triangle(polygon[k - 1], polygon[k], polygon[0], vertices[i2].attributes,
-                        static_cast<std::int32_t>(o), triangleIndex);
-      }
-    }
+    parallelFor(
+        threads, std::size_t(out.height), [&](int part, std::size_t begin, std::size_t end) {
+          const Band band{int(begin), int(end)};
+          std::size_t fragments = 0;
+          for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+            const std::uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1],
+                                i2 = mesh.indices[t + 2];
+            const auto triangleIndex = static_cast<std::int32_t>(t / 3);
+            const auto objectIndex = static_cast<std::int32_t>(o);
+            const unsigned any = masks[i0] | masks[i1] | masks[i2];
+            if (any == 0) {
+              fragments +=
+                  raster.triangle(vertices[i0], vertices[i1], vertices[i2], vertices[i2].attributes,
+                                  objectIndex, triangleIndex, band);
+              continue;
+            }
+            if ((masks[i0] & masks[i1] & masks[i2]) != 0) continue;  // outside one plane entirely
+            const std::vector<Vertex> polygon = clipTriangle(
+                vertices[i0], vertices[i1], vertices[i2], any, raster.viewport(), lerp);
+            // emit_poly: (p[i−1], p[i], p[0]); copy_flat gives p[0] the provoking vertex's colours.
+            for (std::size_t k = 2; k < polygon.size(); ++k) {
+              fragments +=
+                  raster.triangle(polygon[k - 1], polygon[k], polygon[0], vertices[i2].attributes,
+                                  objectIndex, triangleIndex, band);
+            }
+          }
+          bandFragments[std::size_t(part)] += fragments;
+        });
   }
+  for (std::size_t f : bandFragments) out.fragments += f;
 
   if (raster.phong()) {
     // Deferred: each visible pixel is lit once at its interpolated position and unit normal
     // (the depth test does not depend on colour, so this equals lighting every fragment).
-    for (std::size_t i = 0; i < pixels; ++i) {
-      if (out.object[i] == kNoObject) continue;
-      const bool back = raster.twoSide() && out.frontFacing[i] == 0;
-      const glm::vec<4, T> eye(out.eyePosition[i], T(1));  // affine modelview: w = 1
-      const ShadedColor<T> c = objectShaders[std::size_t(out.object[i])](eye, out.eyeNormal[i], back);
-      out.colorT[i] = fragmentColor(c, scene.model.colorControl == scene::ColorControl::SeparateSpecular);
-    }
+    parallelFor(threads, pixels, [&](int, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        if (out.object[i] == kNoObject) continue;
+        const bool back = raster.twoSide() && out.frontFacing[i] == 0;
+        const glm::vec<4, T> eye(out.eyePosition[i], T(1));  // affine modelview: w = 1
+        const ShadedColor<T> c =
+            objectShaders[std::size_t(out.object[i])](eye, out.eyeNormal[i], back);
+        out.colorT[i] = fragmentColor(c, raster.separateSpecular());
+      }
+    });
   }
 
   out.color = image::Image(out.width, out.height);
@@ -291,7 +347,6 @@ RenderOutput<T> renderWith(const scene::Scene& scene, const scene::PreparedScene
   return out;
 }
 
-#if LIGHTLAB_HAVE_LIGHTING
 template <class T>
 RenderOutput<T> render(const scene::Scene& scene, const scene::PreparedScene& prepared,
                        const RenderOptions& options) {
@@ -314,14 +369,6 @@ RenderOutput<T> render(const scene::Scene& scene, const scene::PreparedScene& pr
   };
   return renderWith<T>(scene, prepared, options, shaders);
 }
-#else
-template <class T>
-RenderOutput<T> render(const scene::Scene&, const scene::PreparedScene&, const RenderOptions&) {
-  RenderOutput<T> out;
-  out.error = "the reference was built without its lighting equation (reference/lighting_impl.h)";
-  return out;
-}
-#endif
 
 template RenderOutput<float> render<float>(const scene::Scene&, const scene::PreparedScene&,
                                            const RenderOptions&);

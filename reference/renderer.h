@@ -34,6 +34,9 @@ struct RenderOptions {
   // Keep each pixel's interpolated eye-space position and normal (always kept for Phong), e.g.
   // to put GL probe points there.
   bool keepSurface = false;
+  // Worker threads (0: one per hardware thread). The image is split into bands of rows, each
+  // drawing every triangle in order, so the output is bit-identical for any count.
+  int threads = 0;
 };
 
 template <class T>
@@ -55,8 +58,8 @@ inline constexpr std::int32_t kNoObject = -1;
 template <class T>
 struct RenderOutput {
   int width = 0, height = 0;
-  image::Image color;   // RGBA float, row 0 at the top; x/255 when rgba8
-  image::Image8 color8;  // rgba8 only
+  image::Image color;                  // RGBA float, row 0 at the top; x/255 when rgba8
+  image::Image8 color8;                // rgba8 only
   std::vector<glm::vec<4, T>> colorT;  // the colour before it was rounded to float / 8 bits
   // Per pixel (row 0 at the top, index y·width + x): the object and mesh triangle that wrote it
   // (kNoObject: background), its facing, and the 24-bit depth (kDepthClear where nothing).
@@ -69,7 +72,9 @@ struct RenderOutput {
   std::size_t fragments = 0;  // fragments that passed the depth test (overdraw included)
   std::string error;          // why nothing could be rendered (e.g. the lighting refused the setup)
 
-  std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width) + std::size_t(x); }
+  std::size_t index(int x, int y) const {
+    return std::size_t(y) * std::size_t(width) + std::size_t(x);
+  }
   bool covered(int x, int y) const { return object[index(x, y)] != kNoObject; }
 };
 

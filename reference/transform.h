@@ -106,20 +106,20 @@ inline MesaInverse mesaInverse(const glm::mat4& matrix) {
   if (m[15] == 1.0f) mask |= one(15);
   const unsigned noTranslation = zero(12) | zero(13) | zero(14);
   const unsigned identity = one(0) | zero(4) | zero(8) | zero(12) | zero(1) | one(5) | zero(9) |
-                            zero(13) | zero(2) | zero(6) | one(10) | zero(14) | zero(3) |
-                            zero(7) | zero(11) | one(15);
+                            zero(13) | zero(2) | zero(6) | one(10) | zero(14) | zero(3) | zero(7) |
+                            zero(11) | one(15);
   const unsigned twoDNoRot = zero(4) | zero(8) | zero(1) | zero(9) | zero(2) | zero(6) | one(10) |
                              zero(14) | zero(3) | zero(7) | zero(11) | one(15);
-  const unsigned twoD =
-      zero(8) | zero(9) | zero(2) | zero(6) | one(10) | zero(14) | zero(3) | zero(7) | zero(11) |
-      one(15);
-  const unsigned threeDNoRot =
-      zero(4) | zero(8) | zero(1) | zero(9) | zero(2) | zero(6) | zero(3) | zero(7) | zero(11) |
-      one(15);
+  const unsigned twoD = zero(8) | zero(9) | zero(2) | zero(6) | one(10) | zero(14) | zero(3) |
+                        zero(7) | zero(11) | one(15);
+  const unsigned threeDNoRot = zero(4) | zero(8) | zero(1) | zero(9) | zero(2) | zero(6) | zero(3) |
+                               zero(7) | zero(11) | one(15);
   const unsigned threeD = zero(3) | zero(7) | zero(11) | one(15);
   auto sq = [](float x) { return x * x; };
   auto dot2 = [](const float* a, const float* b) { return a[0] * b[0] + a[1] * b[1]; };
-  auto dot3f = [](const float* a, const float* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto dot3f = [](const float* a, const float* b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
   const float tolerance = sq(1e-6f);
 
   enum class Kind { General, Identity, NoRot3D, Perspective, TwoD, NoRot2D, ThreeD };
@@ -163,9 +163,8 @@ inline MesaInverse mesaInverse(const glm::mat4& matrix) {
       flags |= kGeneral3D;
     }
   } else if ((mask & (zero(4) | zero(12) | zero(1) | zero(13) | zero(2) | zero(6) | zero(3) |
-                      zero(7) | zero(15))) ==
-                 (zero(4) | zero(12) | zero(1) | zero(13) | zero(2) | zero(6) | zero(3) |
-                  zero(7) | zero(15)) &&
+                      zero(7) | zero(15))) == (zero(4) | zero(12) | zero(1) | zero(13) | zero(2) |
+                                               zero(6) | zero(3) | zero(7) | zero(15)) &&
              m[11] == -1.0f) {
     kind = Kind::Perspective;
     flags |= kGeneral;
@@ -175,9 +174,8 @@ inline MesaInverse mesaInverse(const glm::mat4& matrix) {
   }
 
   MesaInverse result;
-  const unsigned geometry =
-      kGeneral | kRotation | kTranslation | kUniformScale | kGeneralScale | kGeneral3D |
-      kPerspective;
+  const unsigned geometry = kGeneral | kRotation | kTranslation | kUniformScale | kGeneralScale |
+                            kGeneral3D | kPerspective;
   auto only = [&](unsigned allowed) { return (geometry & ~allowed & flags) == 0; };
   result.lengthPreserving = only(kRotation | kTranslation);
 
@@ -186,17 +184,35 @@ inline MesaInverse mesaInverse(const glm::mat4& matrix) {
   auto general3D = [&]() {  // invert_matrix_3d_general (cofactors over the determinant)
     float pos = 0.0f, neg = 0.0f, t;
     t = at(0, 0) * at(1, 1) * at(2, 2);
-    if (t >= 0.0f) pos += t; else neg += t;
+    if (t >= 0.0f)
+      pos += t;
+    else
+      neg += t;
     t = at(1, 0) * at(2, 1) * at(0, 2);
-    if (t >= 0.0f) pos += t; else neg += t;
+    if (t >= 0.0f)
+      pos += t;
+    else
+      neg += t;
     t = at(2, 0) * at(0, 1) * at(1, 2);
-    if (t >= 0.0f) pos += t; else neg += t;
+    if (t >= 0.0f)
+      pos += t;
+    else
+      neg += t;
     t = -at(2, 0) * at(1, 1) * at(0, 2);
-    if (t >= 0.0f) pos += t; else neg += t;
+    if (t >= 0.0f)
+      pos += t;
+    else
+      neg += t;
     t = -at(1, 0) * at(0, 1) * at(2, 2);
-    if (t >= 0.0f) pos += t; else neg += t;
+    if (t >= 0.0f)
+      pos += t;
+    else
+      neg += t;
     t = -at(0, 0) * at(2, 1) * at(1, 2);
-    if (t >= 0.0f) pos += t; else neg += t;
+    if (t >= 0.0f)
+      pos += t;
+    else
+      neg += t;
     float det = pos + neg;
     if (std::fabs(det) < 1e-25f) return;  // singular: Mesa keeps the identity
     det = 1.0f / det;

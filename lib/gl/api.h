@@ -50,6 +50,7 @@ namespace lightlab::gl {
   X(glDisableClientState)                \
   X(glVertexPointer)                     \
   X(glNormalPointer)                     \
+  X(glColorPointer)                      \
   X(glDrawElements)                      \
   X(glDrawArrays)                        \
   X(glBegin)                             \
@@ -69,7 +70,8 @@ namespace lightlab::gl {
   X(glFlush)                             \
   X(glFinish)
 
-// Entry points beyond GL 1.1 (framebuffer objects, for the EGL backend): typed by <GL/glext.h>.
+// Entry points beyond GL 1.1 (framebuffer objects for the EGL backend, buffer objects for
+// meshes kept in GL): typed by <GL/glext.h>.
 #define LIGHTLAB_GL_EXT_ENTRY_POINTS(X)                          \
   X(glGenFramebuffers, PFNGLGENFRAMEBUFFERSPROC)                 \
   X(glDeleteFramebuffers, PFNGLDELETEFRAMEBUFFERSPROC)           \
@@ -79,7 +81,11 @@ namespace lightlab::gl {
   X(glGenRenderbuffers, PFNGLGENRENDERBUFFERSPROC)               \
   X(glDeleteRenderbuffers, PFNGLDELETERENDERBUFFERSPROC)         \
   X(glBindRenderbuffer, PFNGLBINDRENDERBUFFERPROC)               \
-  X(glRenderbufferStorage, PFNGLRENDERBUFFERSTORAGEPROC)
+  X(glRenderbufferStorage, PFNGLRENDERBUFFERSTORAGEPROC)       \
+  X(glGenBuffers, PFNGLGENBUFFERSPROC)                           \
+  X(glDeleteBuffers, PFNGLDELETEBUFFERSPROC)                     \
+  X(glBindBuffer, PFNGLBINDBUFFERPROC)                           \
+  X(glBufferData, PFNGLBUFFERDATAPROC)
 
 struct Api {
 #define LIGHTLAB_GL_DECLARE_CORE(name) decltype(&::name) name = nullptr;

@@ -3,12 +3,13 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace lightlab::gl {
 
 struct Api;          // the entry-point table (api.h, inside lib/gl)
 struct DriverState;  // what the Driver last left in the context (driver.cpp)
-class Driver;
+class DriverSession;  // the Driver's state code, shared by every level (driver_session.h)
 
 enum class PixelFormat { RGBA32F, RGBA8 };
 enum class BackendKind { OSMesa, Egl };
@@ -20,6 +21,9 @@ struct BackendOptions {
   int height = 512;
   PixelFormat format = PixelFormat::RGBA32F;
   int eglDevice = -1;  // EGL: -1 surfaceless, else EGL_EXT_platform_device index
+  // EGL: draw the framebuffer object y-flipped (Backend::flipY) so that a scene gives the pixels
+  // OSMesa gives, bit for bit; false: a plain y-up FBO (yDown() false, rows reversed on read).
+  bool eglFlipY = true;
 };
 
 struct ContextInfo {
@@ -42,14 +46,20 @@ class Backend {
   virtual void readPixels(float* rgba) const = 0;
   // 8-bit buffers only: the raw bytes, row 0 at the top.
   virtual void readPixels8(unsigned char* rgba) const = 0;
-  // True when the buffer is drawn y-down (OSMesa's window-system buffer), false for an FBO.
+  // True when the image is rasterized y-down: OSMesa's window-system buffer, or an FBO drawn
+  // y-flipped (flipY); false for a plain y-up FBO. The reference rasterizes the same way.
   virtual bool yDown() const = 0;
+  // True when the Driver must flip what it draws: the projection's y row negated and the front
+  // face swapped (glFrontFace(GL_CW), so facing is unchanged). A y-up FBO drawn so is
+  // rasterized exactly as OSMesa's y-down buffer (measured bit-identical, LLVMPIPE.md), and
+  // its rows come out top first. Not pure: backends made elsewhere (the window) keep false.
+  virtual bool flipY() const { return false; }
   // Makes this context current on the calling thread; false if the window system refused.
   // The Driver and readPixels call it, so several backends can live in one thread.
   virtual bool makeCurrent() const = 0;
 
  private:
-  friend class Driver;
+  friend class DriverSession;
   // The GL state belongs to the context, not to one Driver: kept here so that a second
   // Driver (or a second draw) issues only what differs from what the context holds.
   std::shared_ptr<DriverState> driverState_;
@@ -61,5 +71,22 @@ struct BackendResult {
 };
 
 BackendResult createBackend(const BackendOptions& options);
+
+// What EGL offers here, for `lightlab info`: client extensions, platforms, devices. Queries only
+// (no display is initialized, no context made).
+struct EglDeviceInfo {
+  int index = 0;           // BackendOptions::eglDevice
+  std::string extensions;  // eglQueryDeviceStringEXT(EGL_EXTENSIONS)
+  std::string drmDevice;   // EGL_DRM_DEVICE_FILE_EXT, empty when none (a software device)
+  bool software = false;   // EGL_MESA_device_software: Mesa's swrast (llvmpipe/softpipe)
+};
+struct EglInfo {
+  std::string clientExtensions;        // eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS)
+  std::vector<std::string> platforms;  // EGL_*_platform_* client extensions, e.g.
+                                       // "EGL_MESA_platform_surfaceless", "EGL_EXT_platform_device"
+  std::vector<EglDeviceInfo> devices;  // eglQueryDevicesEXT
+  std::string error;                   // what could not be asked (no EGL, no device enumeration)
+};
+EglInfo queryEgl();
 
 }  // namespace lightlab::gl

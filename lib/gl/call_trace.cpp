@@ -128,8 +128,10 @@ std::string CallTrace::toCProgram(const std::string& title) const {
   if (!fromDefaultState)
     out << " * Warning: these calls did not start from GL's initial state (not the first draw\n"
         << " * in their context): the image may differ from the one recorded.\n";
-  out << " */\n"
-      << "#include <GL/osmesa.h>\n"
+  out << " */\n";
+  if (!blocksKept)
+    out << "#error \"recorded without its data blocks (DrawOptions::traceData = false)\"\n";
+  out << "#include <GL/osmesa.h>\n"
       << "#include <math.h>\n"
       << "#include <stdio.h>\n"
       << "#include <stdlib.h>\n\n"

@@ -44,6 +44,9 @@ struct CallTrace {
   // True when the calls start from GL's initial state (the first draw in a context): only then
   // does toCProgram, which starts from a fresh context, reproduce the image.
   bool fromDefaultState = true;
+  // False when the arrays were named but not copied (DrawOptions::traceData false): the listing
+  // is complete, toCProgram cannot reproduce the image (it says so with an #error).
+  bool blocksKept = true;
 
   std::size_t count(const std::string& callName) const;
   // Human-readable listing, one call a line: glLightfv(GL_LIGHT0, GL_POSITION, {1, 1, 1, 0});

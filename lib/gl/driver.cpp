@@ -4,6 +4,7 @@
 #include "gl/driver.h"
 
 #include "gl/api.h"
+#include "gl/driver_session.h"
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -77,10 +78,13 @@ struct DriverState {
   bool twoSide = false;
   bool separateSpecular = false;
   GLenum shadeModel = GL_SMOOTH;
+  GLenum frontFace = GL_CCW;
   bool vertexArray = false;
   bool normalArray = false;
+  bool colorArray = false;
   const void* vertexPointer = nullptr;
   const void* normalPointer = nullptr;
+  const void* colorPointer = nullptr;
 
   explicit DriverState(int width, int height) : viewport{0, 0, width, height} {
     for (int i = 0; i < scene::kMaxLights; ++i) lights[i] = initialLight(i);
@@ -94,108 +98,6 @@ EnumArg boolean(bool value) {
   return {GLenum(value ? GL_TRUE : GL_FALSE), value ? "GL_TRUE" : "GL_FALSE"};
 }
 std::vector<float> floats(const float* v, int n) { return std::vector<float>(v, v + n); }
-
-// Issues GL calls through the entry-point table, records each, checks glGetError after each.
-class Gl {
- public:
-  Gl(const Api& api, CallTrace& trace, std::string& error)
-      : api_(api), trace_(trace), error_(error) {}
-
-  bool ok() const { return error_.empty(); }
-
-  void viewport(GLint x, GLint y, GLsizei w, GLsizei h) {
-    issue({"glViewport", {std::int64_t(x), std::int64_t(y), std::int64_t(w), std::int64_t(h)}},
-          [&] { api_.glViewport(x, y, w, h); });
-  }
-  void clearColor(const glm::vec4& c) {
-    issue({"glClearColor", {double(c.r), double(c.g), double(c.b), double(c.a)}},
-          [&] { api_.glClearColor(c.r, c.g, c.b, c.a); });
-  }
-  void clearColorAndDepth() {
-    const GLbitfield mask = GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT;
-    issue({"glClear", {EnumArg{mask, "GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT"}}},
-          [&] { api_.glClear(mask); });
-  }
-  void enable(GLenum cap, bool on, const std::string& name) {
-    issue({on ? "glEnable" : "glDisable", {EnumArg{cap, name}}},
-          [&] { on ? api_.glEnable(cap) : api_.glDisable(cap); });
-  }
-  void enable(GLenum cap, bool on) { enable(cap, on, enumName(cap)); }
-  void clientState(GLenum array, bool on) {
-    issue({on ? "glEnableClientState" : "glDisableClientState", {e(array)}},
-          [&] { on ? api_.glEnableClientState(array) : api_.glDisableClientState(array); });
-  }
-  void matrixMode(GLenum mode) {
-    issue({"glMatrixMode", {e(mode)}}, [&] { api_.glMatrixMode(mode); });
-  }
-  void loadMatrix(const glm::mat4& m) {
-    const float* v = glm::value_ptr(m);  // column-major, as glLoadMatrixf reads it
-    issue({"glLoadMatrixf", {floats(v, 16)}}, [&] { api_.glLoadMatrixf(v); });
-  }
-  void loadIdentity() {
-    issue({"glLoadIdentity", {}}, [&] { api_.glLoadIdentity(); });
-  }
-  void lightfv(int light, GLenum pname, const float* v, int n) {
-    issue({"glLightfv",
-           {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname), floats(v, n)}},
-          [&] { api_.glLightfv(GL_LIGHT0 + light, pname, v); });
-  }
-  void lightf(int light, GLenum pname, float v) {
-    issue(
-        {"glLightf", {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname), double(v)}},
-        [&] { api_.glLightf(GL_LIGHT0 + light, pname, v); });
-  }
-  void materialfv(GLenum face, GLenum pname, const glm::vec4& c) {
-    const float* v = glm::value_ptr(c);
-    issue({"glMaterialfv", {e(face), e(pname), floats(v, 4)}},
-          [&] { api_.glMaterialfv(face, pname, v); });
-  }
-  void materialf(GLenum face, GLenum pname, float v) {
-    issue({"glMaterialf", {e(face), e(pname), double(v)}},
-          [&] { api_.glMaterialf(face, pname, v); });
-  }
-  void lightModelfv(GLenum pname, const glm::vec4& c) {
-    const float* v = glm::value_ptr(c);
-    issue({"glLightModelfv", {e(pname), floats(v, 4)}}, [&] { api_.glLightModelfv(pname, v); });
-  }
-  void lightModeli(GLenum pname, EnumArg value) {
-    issue({"glLightModeli", {e(pname), value}},
-          [&] { api_.glLightModeli(pname, GLint(value.value)); });
-  }
-  void shadeModel(GLenum mode) {
-    issue({"glShadeModel", {e(mode)}}, [&] { api_.glShadeModel(mode); });
-  }
-  void vertexPointer(const float* data, const std::string& block) {
-    issue({"glVertexPointer", {std::int64_t(3), e(GL_FLOAT), std::int64_t(0), DataRef{block}}},
-          [&] { api_.glVertexPointer(3, GL_FLOAT, 0, data); });
-  }
-  void normalPointer(const float* data, const std::string& block) {
-    issue({"glNormalPointer", {e(GL_FLOAT), std::int64_t(0), DataRef{block}}},
-          [&] { api_.glNormalPointer(GL_FLOAT, 0, data); });
-  }
-  void drawTriangles(const std::uint32_t* indices, std::size_t count, const std::string& block) {
-    issue({"glDrawElements",
-           {e(GL_TRIANGLES), std::int64_t(count), e(GL_UNSIGNED_INT), DataRef{block}}},
-          [&] { api_.glDrawElements(GL_TRIANGLES, GLsizei(count), GL_UNSIGNED_INT, indices); });
-  }
-  void finish() {
-    issue({"glFinish", {}}, [&] { api_.glFinish(); });
-  }
-
- private:
-  template <class F>
-  void issue(Call call, F&& f) {
-    if (!ok()) return;
-    trace_.calls.push_back(std::move(call));
-    f();
-    const GLenum error = api_.glGetError();
-    if (error != GL_NO_ERROR) error_ = trace_.calls.back().text() + ": " + enumName(error);
-  }
-
-  const Api& api_;
-  CallTrace& trace_;
-  std::string& error_;
-};
 
 // Issues one material parameter for the faces whose value differs. `backMatters`: two-sided
 // lighting is on, so the back material is used (else only the front one is: §2.14.1).
@@ -215,45 +117,173 @@ void setMaterialParameter(V& front, V& back, const V& wantFront, const V& wantBa
 
 }  // namespace
 
-DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& prepared) {
-  DrawResult result;
-  CallTrace& trace = result.trace;
-  std::string& error = result.error;
+// --- Gl ---------------------------------------------------------------------------------
+
+template <class F>
+void Gl::issue(Call call, F&& f) {
+  if (!ok()) return;
+  trace_.calls.push_back(std::move(call));
+  f();
+  const GLenum error = api_.glGetError();
+  if (error != GL_NO_ERROR) error_ = trace_.calls.back().text() + ": " + enumName(error);
+}
+
+void Gl::viewport(GLint x, GLint y, GLsizei w, GLsizei h) {
+  issue({"glViewport", {std::int64_t(x), std::int64_t(y), std::int64_t(w), std::int64_t(h)}},
+        [&] { api_.glViewport(x, y, w, h); });
+}
+void Gl::clearColor(const glm::vec4& c) {
+  issue({"glClearColor", {double(c.r), double(c.g), double(c.b), double(c.a)}},
+        [&] { api_.glClearColor(c.r, c.g, c.b, c.a); });
+}
+void Gl::clearColorAndDepth() {
+  const GLbitfield mask = GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT;
+  issue({"glClear", {EnumArg{mask, "GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT"}}},
+        [&] { api_.glClear(mask); });
+}
+void Gl::enable(GLenum cap, bool on, const std::string& name) {
+  issue({on ? "glEnable" : "glDisable", {EnumArg{cap, name}}},
+        [&] { on ? api_.glEnable(cap) : api_.glDisable(cap); });
+}
+void Gl::enable(GLenum cap, bool on) { enable(cap, on, enumName(cap)); }
+void Gl::clientState(GLenum array, bool on) {
+  issue({on ? "glEnableClientState" : "glDisableClientState", {e(array)}},
+        [&] { on ? api_.glEnableClientState(array) : api_.glDisableClientState(array); });
+}
+void Gl::matrixMode(GLenum mode) {
+  issue({"glMatrixMode", {e(mode)}}, [&] { api_.glMatrixMode(mode); });
+}
+void Gl::loadMatrix(const glm::mat4& m) {
+  const float* v = glm::value_ptr(m);  // column-major, as glLoadMatrixf reads it
+  issue({"glLoadMatrixf", {floats(v, 16)}}, [&] { api_.glLoadMatrixf(v); });
+}
+void Gl::loadIdentity() {
+  issue({"glLoadIdentity", {}}, [&] { api_.glLoadIdentity(); });
+}
+void Gl::lightfv(int light, GLenum pname, const float* v, int n) {
+  issue({"glLightfv",
+         {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname), floats(v, n)}},
+        [&] { api_.glLightfv(GL_LIGHT0 + light, pname, v); });
+}
+void Gl::lightf(int light, GLenum pname, float v) {
+  issue({"glLightf", {EnumArg{GLenum(GL_LIGHT0 + light), kLightNames[light]}, e(pname), double(v)}},
+        [&] { api_.glLightf(GL_LIGHT0 + light, pname, v); });
+}
+void Gl::materialfv(GLenum face, GLenum pname, const glm::vec4& c) {
+  const float* v = glm::value_ptr(c);
+  issue({"glMaterialfv", {e(face), e(pname), floats(v, 4)}},
+        [&] { api_.glMaterialfv(face, pname, v); });
+}
+void Gl::materialf(GLenum face, GLenum pname, float v) {
+  issue({"glMaterialf", {e(face), e(pname), double(v)}}, [&] { api_.glMaterialf(face, pname, v); });
+}
+void Gl::lightModelfv(GLenum pname, const glm::vec4& c) {
+  const float* v = glm::value_ptr(c);
+  issue({"glLightModelfv", {e(pname), floats(v, 4)}}, [&] { api_.glLightModelfv(pname, v); });
+}
+void Gl::lightModeli(GLenum pname, EnumArg value) {
+  issue({"glLightModeli", {e(pname), value}},
+        [&] { api_.glLightModeli(pname, GLint(value.value)); });
+}
+void Gl::shadeModel(GLenum mode) {
+  issue({"glShadeModel", {e(mode)}}, [&] { api_.glShadeModel(mode); });
+}
+void Gl::frontFace(GLenum mode) {
+  issue({"glFrontFace", {e(mode)}}, [&] { api_.glFrontFace(mode); });
+}
+void Gl::vertexPointer(const float* data, const std::string& block) {
+  issue({"glVertexPointer", {std::int64_t(3), e(GL_FLOAT), std::int64_t(0), DataRef{block}}},
+        [&] { api_.glVertexPointer(3, GL_FLOAT, 0, data); });
+}
+void Gl::normalPointer(const float* data, const std::string& block) {
+  issue({"glNormalPointer", {e(GL_FLOAT), std::int64_t(0), DataRef{block}}},
+        [&] { api_.glNormalPointer(GL_FLOAT, 0, data); });
+}
+void Gl::colorPointer(const std::uint8_t* data, const std::string& block) {
+  issue({"glColorPointer", {std::int64_t(4), e(GL_UNSIGNED_BYTE), std::int64_t(0), DataRef{block}}},
+        [&] { api_.glColorPointer(4, GL_UNSIGNED_BYTE, 0, data); });
+}
+void Gl::drawTriangles(const std::uint32_t* indices, std::size_t count, const std::string& block) {
+  issue({"glDrawElements",
+         {e(GL_TRIANGLES), std::int64_t(count), e(GL_UNSIGNED_INT), DataRef{block}}},
+        [&] { api_.glDrawElements(GL_TRIANGLES, GLsizei(count), GL_UNSIGNED_INT, indices); });
+}
+void Gl::drawPoints(GLint first, GLsizei count) {
+  // GL_POINTS is 0, which enumName leaves ambiguous: named here.
+  issue({"glDrawArrays", {EnumArg{GL_POINTS, "GL_POINTS"}, std::int64_t(first), std::int64_t(count)}},
+        [&] { api_.glDrawArrays(GL_POINTS, first, count); });
+}
+void Gl::passThrough(float token) {
+  issue({"glPassThrough", {double(token)}}, [&] { api_.glPassThrough(token); });
+}
+void Gl::feedbackBuffer(GLsizei size, GLenum type, float* buffer, const std::string& block) {
+  issue({"glFeedbackBuffer", {std::int64_t(size), e(type), DataRef{block}}},
+        [&] { api_.glFeedbackBuffer(size, type, buffer); });
+}
+GLint Gl::renderMode(GLenum mode) {
+  GLint returned = 0;
+  issue({"glRenderMode", {e(mode)}}, [&] { returned = api_.glRenderMode(mode); });
+  return ok() ? returned : 0;
+}
+void Gl::finish() {
+  issue({"glFinish", {}}, [&] { api_.glFinish(); });
+}
+
+// --- DriverSession ----------------------------------------------------------------------
+
+glm::mat4 flipProjectionY(const glm::mat4& clipFromEye) {
+  glm::mat4 flipped = clipFromEye;
+  for (int column = 0; column < 4; ++column) flipped[column][1] = -flipped[column][1];
+  return flipped;
+}
+
+DriverSession::DriverSession(Backend& backend, CallTrace& trace, std::string& error,
+                             const DrawOptions& options)
+    : backend_(backend),
+      trace_(trace),
+      error_(error),
+      options_(options),
+      gl_(backend.api(), trace, error) {}
+
+bool DriverSession::begin(const scene::Scene& scene, const scene::PreparedScene& prepared) {
+  scene_ = &scene;
+  prepared_ = &prepared;
   const int width = backend_.width(), height = backend_.height();
-  trace.width = width;
-  trace.height = height;
-  trace.floatBuffer = backend_.format() == PixelFormat::RGBA32F;
-  trace.renderer = backend_.info().renderer;
+  trace_.width = width;
+  trace_.height = height;
+  trace_.floatBuffer = backend_.format() == PixelFormat::RGBA32F;
+  trace_.renderer = backend_.info().renderer;
+  trace_.blocksKept = options_.traceData;
 
   // Inputs GL cannot be asked about.
   if (prepared.width != width || prepared.height != height) {
-    error = "prepared for " + std::to_string(prepared.width) + "x" +
-            std::to_string(prepared.height) + ", the buffer is " + std::to_string(width) + "x" +
-            std::to_string(height);
-    return result;
+    error_ = "prepared for " + std::to_string(prepared.width) + "x" +
+             std::to_string(prepared.height) + ", the buffer is " + std::to_string(width) + "x" +
+             std::to_string(height);
+    return false;
   }
   if (scene.lights.size() > std::size_t(scene::kMaxLights)) {
-    error = std::to_string(scene.lights.size()) + " lights: GL_MAX_LIGHTS is 8 here";
-    return result;
+    error_ = std::to_string(scene.lights.size()) + " lights: GL_MAX_LIGHTS is 8 here";
+    return false;
   }
   if (prepared.objects.size() != scene.objects.size()) {
-    error = "prepared scene has " + std::to_string(prepared.objects.size()) +
-            " objects, the scene " + std::to_string(scene.objects.size());
-    return result;
+    error_ = "prepared scene has " + std::to_string(prepared.objects.size()) +
+             " objects, the scene " + std::to_string(scene.objects.size());
+    return false;
   }
   const int lightCount = int(scene.lights.size());
   // Which lights each object has on.
-  std::vector<std::array<bool, scene::kMaxLights>> objectLights(scene.objects.size());
-  std::array<bool, scene::kMaxLights> used{};
+  objectLights_.assign(scene.objects.size(), {});
+  usedLights_.fill(false);
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
-    auto& on = objectLights[k];
+    auto& on = objectLights_[k];
     on.fill(false);
     if (scene.objects[k].lights) {
       for (int i : *scene.objects[k].lights) {
         if (i < 0 || i >= lightCount) {
-          error = "objects[" + std::to_string(k) + "].lights names light " + std::to_string(i) +
-                  ", the scene has " + std::to_string(lightCount);
-          return result;
+          error_ = "objects[" + std::to_string(k) + "].lights names light " + std::to_string(i) +
+                   ", the scene has " + std::to_string(lightCount);
+          return false;
         }
         on[i] = true;
       }
@@ -262,250 +292,335 @@ DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& p
     }
     const scene::Mesh* mesh = prepared.objects[k].mesh.get();
     if (mesh == nullptr) {
-      error = "objects[" + std::to_string(k) + "] has no mesh";
-      return result;
+      error_ = "objects[" + std::to_string(k) + "] has no mesh";
+      return false;
     }
     // GL would read past the arrays: a bad mesh is refused here, not found by a crash.
     bool inRange = mesh->normals.size() == mesh->positions.size() && mesh->indices.size() % 3 == 0;
     for (std::uint32_t index : mesh->indices) inRange = inRange && index < mesh->positions.size();
     if (!inRange) {
-      error = "objects[" + std::to_string(k) + "]: mesh arrays inconsistent (" +
-              std::to_string(mesh->positions.size()) + " positions, " +
-              std::to_string(mesh->normals.size()) +
-              " normals, an index out of range or not 3 a triangle)";
-      return result;
+      error_ = "objects[" + std::to_string(k) + "]: mesh arrays inconsistent (" +
+               std::to_string(mesh->positions.size()) + " positions, " +
+               std::to_string(mesh->normals.size()) +
+               " normals, an index out of range or not 3 a triangle)";
+      return false;
     }
-    for (int i = 0; i < scene::kMaxLights; ++i) used[i] = used[i] || on[i];
+    for (int i = 0; i < scene::kMaxLights; ++i) usedLights_[i] = usedLights_[i] || on[i];
   }
 
   if (!backend_.makeCurrent()) {
-    error = "cannot make the GL context current";
-    return result;
+    error_ = "cannot make the GL context current";
+    return false;
   }
   const Api& api = backend_.api();
   while (api.glGetError() != GL_NO_ERROR) {
   }  // errors left by others are not ours to report
   if (!backend_.driverState_) backend_.driverState_ = std::make_shared<DriverState>(width, height);
-  DriverState& s = *backend_.driverState_;
-  trace.fromDefaultState = s.initial;
-  s.initial = false;
-  Gl gl(api, trace, error);
+  state_ = backend_.driverState_.get();
+  trace_.fromDefaultState = state_->initial;
+  state_->initial = false;
+  return true;
+}
 
-  auto setEnable = [&gl](bool& state, GLenum cap, bool on) {
-    if (state == on) return;
-    gl.enable(cap, on);
-    if (gl.ok()) state = on;
-  };
-  auto setMatrixMode = [&](GLenum mode) {
-    if (s.matrixMode == mode) return;
-    gl.matrixMode(mode);
-    if (gl.ok()) s.matrixMode = mode;
-  };
-  auto setModelview = [&](const glm::mat4& m) {
-    if (same(s.modelview, m)) return;
-    setMatrixMode(GL_MODELVIEW);
-    if (same(m, glm::mat4(1.0f)))
-      gl.loadIdentity();
-    else
-      gl.loadMatrix(m);
-    if (gl.ok()) s.modelview = m;
-  };
+void DriverSession::setEnable(bool& state, GLenum cap, bool on) {
+  if (state == on) return;
+  gl_.enable(cap, on);
+  if (gl_.ok()) state = on;
+}
 
-  // Frame: viewport, clear, depth test (§2.11.1, §4.2.3).
+void DriverSession::setMatrixMode(GLenum mode) {
+  if (state_->matrixMode == mode) return;
+  gl_.matrixMode(mode);
+  if (gl_.ok()) state_->matrixMode = mode;
+}
+
+void DriverSession::modelview(const glm::mat4& m) {
+  DriverState& s = *state_;
+  if (same(s.modelview, m)) return;
+  setMatrixMode(GL_MODELVIEW);
+  if (same(m, glm::mat4(1.0f)))
+    gl_.loadIdentity();
+  else
+    gl_.loadMatrix(m);
+  if (gl_.ok()) s.modelview = m;
+}
+
+void DriverSession::viewportAndDither() {
+  DriverState& s = *state_;
+  const int width = backend_.width(), height = backend_.height();
   const std::array<GLint, 4> viewport{0, 0, width, height};
   if (!same(s.viewport, viewport)) {
-    gl.viewport(0, 0, width, height);
-    if (gl.ok()) s.viewport = viewport;
+    gl_.viewport(0, 0, width, height);
+    if (gl_.ok()) s.viewport = viewport;
   }
   // Dithering (on by default) would perturb RGBA8 results (§4.1.9).
   setEnable(s.dither, GL_DITHER, false);
-  if (!same(s.clearColor, scene.image.background)) {
-    gl.clearColor(scene.image.background);
-    if (gl.ok()) s.clearColor = scene.image.background;
-  }
-  gl.clearColorAndDepth();
-  setEnable(s.depthTest, GL_DEPTH_TEST, true);
+}
 
-  // Lighting model (§2.14.1, Table 2.11).
-  setEnable(s.lighting, GL_LIGHTING, true);
+void DriverSession::clear(const glm::vec4& colour) {
+  DriverState& s = *state_;
+  if (!same(s.clearColor, colour)) {
+    gl_.clearColor(colour);
+    if (gl_.ok()) s.clearColor = colour;
+  }
+  gl_.clearColorAndDepth();
+}
+
+void DriverSession::depthTest(bool on) { setEnable(state_->depthTest, GL_DEPTH_TEST, on); }
+
+void DriverSession::lighting(bool on) { setEnable(state_->lighting, GL_LIGHTING, on); }
+
+void DriverSession::lightModel() {
+  DriverState& s = *state_;
+  const scene::Scene& scene = *scene_;
+  lighting(true);
   if (!same(s.modelAmbient, scene.model.ambient)) {
-    gl.lightModelfv(GL_LIGHT_MODEL_AMBIENT, scene.model.ambient);
-    if (gl.ok()) s.modelAmbient = scene.model.ambient;
+    gl_.lightModelfv(GL_LIGHT_MODEL_AMBIENT, scene.model.ambient);
+    if (gl_.ok()) s.modelAmbient = scene.model.ambient;
   }
   if (s.localViewer != scene.model.localViewer) {
-    gl.lightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, boolean(scene.model.localViewer));
-    if (gl.ok()) s.localViewer = scene.model.localViewer;
+    gl_.lightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, boolean(scene.model.localViewer));
+    if (gl_.ok()) s.localViewer = scene.model.localViewer;
   }
   if (s.twoSide != scene.model.twoSide) {
-    gl.lightModeli(GL_LIGHT_MODEL_TWO_SIDE, boolean(scene.model.twoSide));
-    if (gl.ok()) s.twoSide = scene.model.twoSide;
+    gl_.lightModeli(GL_LIGHT_MODEL_TWO_SIDE, boolean(scene.model.twoSide));
+    if (gl_.ok()) s.twoSide = scene.model.twoSide;
   }
   const bool separate = scene.model.colorControl == scene::ColorControl::SeparateSpecular;
   if (s.separateSpecular != separate) {
-    gl.lightModeli(GL_LIGHT_MODEL_COLOR_CONTROL,
-                   e(separate ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR));
-    if (gl.ok()) s.separateSpecular = separate;
+    gl_.lightModeli(GL_LIGHT_MODEL_COLOR_CONTROL,
+                    e(separate ? GL_SEPARATE_SPECULAR_COLOR : GL_SINGLE_COLOR));
+    if (gl_.ok()) s.separateSpecular = separate;
   }
-  // Phong shading is GL's equation at probe points (elsewhere); its triangles are smooth.
+  // Phong shading is GL's equation at probe points (levels.h); its triangles are smooth.
   const GLenum shade = scene.render.shade == scene::Shade::Flat ? GL_FLAT : GL_SMOOTH;
   if (s.shadeModel != shade) {
-    gl.shadeModel(shade);
-    if (gl.ok()) s.shadeModel = shade;
+    gl_.shadeModel(shade);
+    if (gl_.ok()) s.shadeModel = shade;
   }
   setEnable(s.normalize, GL_NORMALIZE, scene.render.normalize == scene::NormalMode::Normalize);
   setEnable(s.rescaleNormal, GL_RESCALE_NORMAL,
             scene.render.normalize == scene::NormalMode::Rescale);
+}
 
-  // Projection: the float matrix scene::prepare computed, loaded whole.
-  if (!same(s.projection, prepared.clipFromEye)) {
+void DriverSession::projection(bool rasterized) {
+  DriverState& s = *state_;
+  const bool flip = rasterized && backend_.flipY();
+  // The float matrix scene::prepare computed, loaded whole (flipped: row 1 negated exactly).
+  const glm::mat4 clipFromEye =
+      flip ? flipProjectionY(prepared_->clipFromEye) : prepared_->clipFromEye;
+  if (!same(s.projection, clipFromEye)) {
     setMatrixMode(GL_PROJECTION);
-    gl.loadMatrix(prepared.clipFromEye);
-    if (gl.ok()) s.projection = prepared.clipFromEye;
+    gl_.loadMatrix(clipFromEye);
+    if (gl_.ok()) s.projection = clipFromEye;
   }
   setMatrixMode(GL_MODELVIEW);
+  // The flip mirrors every triangle's winding; GL_CW keeps front faces front (§2.14.1's
+  // two-sided colour and §3.5.1's facing use the same sign).
+  const GLenum front = flip ? GL_CW : GL_CCW;
+  if (rasterized && s.frontFace != front) {
+    gl_.frontFace(front);
+    if (gl_.ok()) s.frontFace = front;
+  }
+}
 
-  // Lights: colours, then positions and spot directions under the modelview of their space
-  // (identity for eye space, eyeFromWorld for world space). Lights no object uses are left
-  // alone; spot parameters only matter for a spot (cutoff != 180), attenuation only for a
-  // positional light (§2.14.1).
-  for (int i = 0; i < lightCount && gl.ok(); ++i) {
-    if (!used[i]) continue;
+void DriverSession::lights() {
+  DriverState& s = *state_;
+  const scene::Scene& scene = *scene_;
+  const int lightCount = int(scene.lights.size());
+  // Colours, then positions and spot directions under the modelview of their space (identity
+  // for eye space, eyeFromWorld for world space). Lights no object uses are left alone; spot
+  // parameters only matter for a spot (cutoff != 180), attenuation only for a positional
+  // light (§2.14.1).
+  for (int i = 0; i < lightCount && gl_.ok(); ++i) {
+    if (!usedLights_[i]) continue;
     const scene::Light& want = scene.lights[i];
     LightState& have = s.lights[i];
     auto setColour = [&](glm::vec4& state, const glm::vec4& value, GLenum pname) {
       if (same(state, value)) return;
-      gl.lightfv(i, pname, glm::value_ptr(value), 4);
-      if (gl.ok()) state = value;
+      gl_.lightfv(i, pname, glm::value_ptr(value), 4);
+      if (gl_.ok()) state = value;
     };
     setColour(have.ambient, want.ambient, GL_AMBIENT);
     setColour(have.diffuse, want.diffuse, GL_DIFFUSE);
     setColour(have.specular, want.specular, GL_SPECULAR);
     if (want.isSpot()) {
       if (!same(have.spotExponent, want.spotExponent)) {
-        gl.lightf(i, GL_SPOT_EXPONENT, want.spotExponent);
-        if (gl.ok()) have.spotExponent = want.spotExponent;
+        gl_.lightf(i, GL_SPOT_EXPONENT, want.spotExponent);
+        if (gl_.ok()) have.spotExponent = want.spotExponent;
       }
     }
     if (!same(have.spotCutoff, want.spotCutoff)) {
-      gl.lightf(i, GL_SPOT_CUTOFF, want.spotCutoff);
-      if (gl.ok()) have.spotCutoff = want.spotCutoff;
+      gl_.lightf(i, GL_SPOT_CUTOFF, want.spotCutoff);
+      if (gl_.ok()) have.spotCutoff = want.spotCutoff;
     }
     if (!want.isDirectional()) {
       const GLenum names[3] = {GL_CONSTANT_ATTENUATION, GL_LINEAR_ATTENUATION,
                                GL_QUADRATIC_ATTENUATION};
       for (int k = 0; k < 3; ++k) {
         if (same(have.attenuation[k], want.attenuation[k])) continue;
-        gl.lightf(i, names[k], want.attenuation[k]);
-        if (gl.ok()) have.attenuation[k] = want.attenuation[k];
+        gl_.lightf(i, names[k], want.attenuation[k]);
+        if (gl_.ok()) have.attenuation[k] = want.attenuation[k];
       }
     }
   }
   // Positions, grouped by the modelview they are given under; the group whose matrix GL holds
   // now goes first, so that each matrix is loaded at most once.
   auto placeLightsUnder = [&](const glm::mat4& m, scene::LightSpace space) {
-    for (int i = 0; i < lightCount && gl.ok(); ++i) {
+    for (int i = 0; i < lightCount && gl_.ok(); ++i) {
       const scene::Light& want = scene.lights[i];
-      if (!used[i] || want.space != space) continue;
+      if (!usedLights_[i] || want.space != space) continue;
       LightState& have = s.lights[i];
       const Placed<glm::vec4> position{want.position, m};
       if (!same(have.position, position)) {
-        setModelview(m);
-        gl.lightfv(i, GL_POSITION, glm::value_ptr(want.position), 4);
-        if (gl.ok()) have.position = position;
+        modelview(m);
+        gl_.lightfv(i, GL_POSITION, glm::value_ptr(want.position), 4);
+        if (gl_.ok()) have.position = position;
       }
       if (want.isSpot()) {
         const Placed<glm::vec3> direction{want.spotDirection, m};
         if (!same(have.spotDirection, direction)) {
-          setModelview(m);
-          gl.lightfv(i, GL_SPOT_DIRECTION, glm::value_ptr(want.spotDirection), 3);
-          if (gl.ok()) have.spotDirection = direction;
+          modelview(m);
+          gl_.lightfv(i, GL_SPOT_DIRECTION, glm::value_ptr(want.spotDirection), 3);
+          if (gl_.ok()) have.spotDirection = direction;
         }
       }
     }
   };
   const glm::mat4 identity(1.0f);
-  if (same(s.modelview, prepared.eyeFromWorld)) {
-    placeLightsUnder(prepared.eyeFromWorld, scene::LightSpace::World);
+  if (same(s.modelview, prepared_->eyeFromWorld)) {
+    placeLightsUnder(prepared_->eyeFromWorld, scene::LightSpace::World);
     placeLightsUnder(identity, scene::LightSpace::Eye);
   } else {
     placeLightsUnder(identity, scene::LightSpace::Eye);
-    placeLightsUnder(prepared.eyeFromWorld, scene::LightSpace::World);
+    placeLightsUnder(prepared_->eyeFromWorld, scene::LightSpace::World);
   }
+}
+
+void DriverSession::objectState(std::size_t k, bool backAsFront) {
+  DriverState& s = *state_;
+  const scene::Scene& scene = *scene_;
+  for (int i = 0; i < scene::kMaxLights && gl_.ok(); ++i) {
+    if (s.lights[i].enabled == objectLights_[k][i]) continue;
+    gl_.enable(GL_LIGHT0 + i, objectLights_[k][i], kLightNames[i]);
+    if (gl_.ok()) s.lights[i].enabled = objectLights_[k][i];
+  }
+
+  const scene::Object& object = scene.objects[k];
+  const scene::Material& back = object.back ? *object.back : object.front;
+  const scene::Material& front = backAsFront ? back : object.front;
+  const bool backMatters = scene.model.twoSide;
+  const std::pair<GLenum, glm::vec4 scene::Material::*> colours[] = {
+      {GL_AMBIENT, &scene::Material::ambient},
+      {GL_DIFFUSE, &scene::Material::diffuse},
+      {GL_SPECULAR, &scene::Material::specular},
+      {GL_EMISSION, &scene::Material::emission}};
+  for (const auto& [pname, member] : colours) {
+    setMaterialParameter(s.front.*member, s.back.*member, front.*member, back.*member,
+                         backMatters, [&](GLenum face, const glm::vec4& v) {
+                           gl_.materialfv(face, pname, v);
+                           return gl_.ok();
+                         });
+  }
+  setMaterialParameter(s.front.shininess, s.back.shininess, front.shininess, back.shininess,
+                       backMatters, [&](GLenum face, float v) {
+                         gl_.materialf(face, GL_SHININESS, v);
+                         return gl_.ok();
+                       });
+}
+
+void DriverSession::setClientState(bool& state, GLenum array, bool on) {
+  if (state == on) return;
+  gl_.clientState(array, on);
+  if (gl_.ok()) state = on;
+}
+
+void DriverSession::setVertexPointer(const float* data, const std::string& block) {
+  if (state_->vertexPointer == data) return;
+  gl_.vertexPointer(data, block);
+  if (gl_.ok()) state_->vertexPointer = data;
+}
+
+void DriverSession::setNormalPointer(const float* data, const std::string& block) {
+  if (state_->normalPointer == data) return;
+  gl_.normalPointer(data, block);
+  if (gl_.ok()) state_->normalPointer = data;
+}
+
+std::string DriverSession::blockName(const char* what, const scene::Mesh* mesh) {
+  std::size_t k = 0;
+  while (k < blockMeshes_.size() && blockMeshes_[k] != mesh) ++k;
+  return what + std::to_string(k);
+}
+
+void DriverSession::addBlocks(const scene::Mesh* mesh) {
+  for (const scene::Mesh* m : blockMeshes_)
+    if (m == mesh) return;
+  const std::string n = std::to_string(blockMeshes_.size());
+  blockMeshes_.push_back(mesh);
+  if (!options_.traceData) return;  // named, not copied
+  const float* p = glm::value_ptr(mesh->positions.front());
+  const float* q = glm::value_ptr(mesh->normals.front());
+  trace_.blocks.push_back({"positions" + n, {p, p + 3 * mesh->positions.size()}, {}});
+  trace_.blocks.push_back({"normals" + n, {q, q + 3 * mesh->normals.size()}, {}});
+  trace_.blocks.push_back({"indices" + n, {}, mesh->indices});
+}
+
+void DriverSession::meshArrays(const scene::Mesh& mesh) {
+  DriverState& s = *state_;
+  setClientState(s.vertexArray, GL_VERTEX_ARRAY, true);
+  setClientState(s.normalArray, GL_NORMAL_ARRAY, true);
+  setClientState(s.colorArray, GL_COLOR_ARRAY, false);
+  addBlocks(&mesh);
+  setVertexPointer(glm::value_ptr(mesh.positions.front()), blockName("positions", &mesh));
+  setNormalPointer(glm::value_ptr(mesh.normals.front()), blockName("normals", &mesh));
+}
+
+void DriverSession::drawMesh(const scene::Mesh& mesh) {
+  gl_.drawTriangles(mesh.indices.data(), mesh.indices.size(), blockName("indices", &mesh));
+}
+
+void DriverSession::pointArrays(const float* positions, const float* normals,
+                                const std::uint8_t* colours, const std::string& block) {
+  DriverState& s = *state_;
+  setClientState(s.vertexArray, GL_VERTEX_ARRAY, true);
+  setClientState(s.normalArray, GL_NORMAL_ARRAY, true);
+  setClientState(s.colorArray, GL_COLOR_ARRAY, colours != nullptr);
+  setVertexPointer(positions, block + "Positions");
+  setNormalPointer(normals, block + "Normals");
+  if (colours != nullptr && s.colorPointer != colours) {
+    gl_.colorPointer(colours, block + "Colours");
+    if (gl_.ok()) s.colorPointer = colours;
+  }
+}
+
+// --- Driver -----------------------------------------------------------------------------
+
+DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                        const DrawOptions& options) {
+  DrawResult result;
+  DriverSession session(backend_, result.trace, result.error, options);
+  if (!session.begin(scene, prepared)) return result;
+
+  session.viewportAndDither();
+  session.clear(scene.image.background);
+  session.depthTest(true);
+  session.lightModel();
+  session.projection(true);
+  session.lights();
 
   // Objects: lights on, material, modelview, arrays, triangles.
-  auto setClientState = [&gl](bool& state, GLenum array) {
-    if (state) return;
-    gl.clientState(array, true);
-    if (gl.ok()) state = true;
-  };
-  std::vector<const scene::Mesh*> blockMeshes;  // meshes whose data this trace holds
-  auto blockName = [&](const char* what, const scene::Mesh* mesh) {
-    std::size_t k = 0;
-    while (k < blockMeshes.size() && blockMeshes[k] != mesh) ++k;
-    return what + std::to_string(k);
-  };
-  auto addBlocks = [&](const scene::Mesh* mesh) {
-    for (const scene::Mesh* m : blockMeshes)
-      if (m == mesh) return;
-    const std::string n = std::to_string(blockMeshes.size());
-    blockMeshes.push_back(mesh);
-    const float* p = glm::value_ptr(mesh->positions.front());
-    const float* q = glm::value_ptr(mesh->normals.front());
-    trace.blocks.push_back({"positions" + n, {p, p + 3 * mesh->positions.size()}, {}});
-    trace.blocks.push_back({"normals" + n, {q, q + 3 * mesh->normals.size()}, {}});
-    trace.blocks.push_back({"indices" + n, {}, mesh->indices});
-  };
-  for (std::size_t k = 0; k < scene.objects.size() && gl.ok(); ++k) {
-    const scene::Object& object = scene.objects[k];
+  for (std::size_t k = 0; k < scene.objects.size() && session.ok(); ++k) {
     const scene::PreparedObject& placed = prepared.objects[k];
     const scene::Mesh& mesh = *placed.mesh;
-
-    for (int i = 0; i < scene::kMaxLights && gl.ok(); ++i) {
-      if (s.lights[i].enabled == objectLights[k][i]) continue;
-      gl.enable(GL_LIGHT0 + i, objectLights[k][i], kLightNames[i]);
-      if (gl.ok()) s.lights[i].enabled = objectLights[k][i];
-    }
-
-    const scene::Material& front = object.front;
-    const scene::Material& back = object.back ? *object.back : object.front;
-    const bool backMatters = scene.model.twoSide;
-    const std::pair<GLenum, glm::vec4 scene::Material::*> colours[] = {
-        {GL_AMBIENT, &scene::Material::ambient},
-        {GL_DIFFUSE, &scene::Material::diffuse},
-        {GL_SPECULAR, &scene::Material::specular},
-        {GL_EMISSION, &scene::Material::emission}};
-    for (const auto& [pname, member] : colours) {
-      setMaterialParameter(s.front.*member, s.back.*member, front.*member, back.*member,
-                           backMatters, [&](GLenum face, const glm::vec4& v) {
-                             gl.materialfv(face, pname, v);
-                             return gl.ok();
-                           });
-    }
-    setMaterialParameter(s.front.shininess, s.back.shininess, front.shininess, back.shininess,
-                         backMatters, [&](GLenum face, float v) {
-                           gl.materialf(face, GL_SHININESS, v);
-                           return gl.ok();
-                         });
-    if (!gl.ok()) break;
-
-    setModelview(placed.eyeFromObject);
+    session.objectState(k);
+    if (!session.ok()) break;
+    session.modelview(placed.eyeFromObject);
     if (mesh.indices.empty() || mesh.positions.empty()) continue;
-    setClientState(s.vertexArray, GL_VERTEX_ARRAY);
-    setClientState(s.normalArray, GL_NORMAL_ARRAY);
-    const float* positions = glm::value_ptr(mesh.positions.front());
-    const float* normals = glm::value_ptr(mesh.normals.front());
-    addBlocks(&mesh);
-    if (s.vertexPointer != positions) {
-      gl.vertexPointer(positions, blockName("positions", &mesh));
-      if (gl.ok()) s.vertexPointer = positions;
-    }
-    if (s.normalPointer != normals) {
-      gl.normalPointer(normals, blockName("normals", &mesh));
-      if (gl.ok()) s.normalPointer = normals;
-    }
-    gl.drawTriangles(mesh.indices.data(), mesh.indices.size(), blockName("indices", &mesh));
+    session.meshArrays(mesh);
+    session.drawMesh(mesh);
   }
-  gl.finish();
+  session.finish();
   return result;
 }
 

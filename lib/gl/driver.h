@@ -18,12 +18,21 @@ struct DrawResult {
   bool ok() const { return error.empty(); }
 };
 
+struct DrawOptions {
+  // Copy the arrays the calls point to (positions, normals, indices) into CallTrace::blocks, as
+  // CallTrace::toCProgram needs. false: every call is still recorded, with its arguments and the
+  // name of the block it points to, but no data is copied (a window redrawing often, probes).
+  bool traceData = true;
+};
+
 class Driver {
  public:
   explicit Driver(Backend& backend) : backend_(backend) {}
   // Draws one frame of the prepared scene into the backend's buffer. The scene must be
-  // GL-renderable (scene::glRefusals empty).
-  DrawResult draw(const scene::Scene& scene, const scene::PreparedScene& prepared);
+  // GL-renderable (scene::glRefusals empty). A backend with flipY() gets the projection's y row
+  // negated and glFrontFace(GL_CW) (DriverSession::projection); OSMesa's calls are unchanged.
+  DrawResult draw(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                  const DrawOptions& options = {});
 
  private:
   Backend& backend_;

@@ -2,8 +2,9 @@
 // softpipe, chosen by GALLIUM_DRIVER, which the app sets before the first context).
 #include "gl/api.h"
 #include "gl/backend.h"
+#include "gl/backends.h"
+#include "gl/readback.h"
 
-#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -85,7 +86,7 @@ class OSMesaBackend final : public Backend {
     if (format_ == PixelFormat::RGBA32F) {
       std::memcpy(rgba, floats_.data(), floats_.size() * sizeof(float));
     } else {
-      for (std::size_t i = 0; i < bytes_.size(); ++i) rgba[i] = float(bytes_[i]) / 255.0f;
+      bytesToFloats(bytes_.data(), rgba, bytes_.size());
     }
   }
 
@@ -94,12 +95,7 @@ class OSMesaBackend final : public Backend {
     if (format_ == PixelFormat::RGBA8) {
       std::memcpy(rgba, bytes_.data(), bytes_.size());
     } else {
-      // A float buffer: quantized as image::quantize does, round half to even of
-      // clamp(x, 0, 1)·255 (std::nearbyint in the default rounding mode).
-      for (std::size_t i = 0; i < floats_.size(); ++i) {
-        const float x = floats_[i] > 0.0f ? (floats_[i] < 1.0f ? floats_[i] : 1.0f) : 0.0f;
-        rgba[i] = static_cast<unsigned char>(std::nearbyint(x * 255.0f));
-      }
+      quantizeToBytes(floats_.data(), rgba, floats_.size());  // as image::quantize does
     }
   }
 
@@ -121,14 +117,7 @@ class OSMesaBackend final : public Backend {
 
 }  // namespace
 
-BackendResult createBackend(const BackendOptions& options) {
-  if (options.kind == BackendKind::Egl)
-    return {nullptr, "the EGL backend is not built yet: use --backend osmesa"};
-  if (options.driver != "llvmpipe" && options.driver != "softpipe")
-    return {nullptr, "unknown OSMesa driver '" + options.driver + "' (llvmpipe or softpipe)"};
-  if (options.width < 1 || options.height < 1)
-    return {nullptr, "bad buffer size " + std::to_string(options.width) + "x" +
-                         std::to_string(options.height)};
+BackendResult createOSMesaBackend(const BackendOptions& options) {
   const int attribs[] = {
       OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
   OSMesaContext context = OSMesaCreateContextAttribs(attribs, nullptr);

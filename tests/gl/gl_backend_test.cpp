@@ -78,11 +78,14 @@ TEST(GlBackend, TheOtherDriverIsRefusedWithTheReason) {
 }
 
 TEST(GlBackend, BadOptionsAreErrors) {
+  // (The EGL backend exists now: a device index EGL does not have is the bad EGL option.)
   BackendOptions egl;
   egl.kind = BackendKind::Egl;
+  egl.driver = processDriver();
+  egl.eglDevice = 99;
   BackendResult made = createBackend(egl);
   EXPECT_FALSE(made.backend);
-  EXPECT_NE(made.error.find("not built yet"), std::string::npos) << made.error;
+  EXPECT_NE(made.error.find("EGL device 99 does not exist"), std::string::npos) << made.error;
 
   BackendOptions unknown;
   unknown.driver = "zink";

@@ -75,8 +75,7 @@ const glm::vec<4, T> kOrigin(T(0), T(0), T(0), T(1));
 
 // |actual − expected| ≤ tol per channel, rgb and alpha.
 template <class T>
-void expectColor(const glm::vec<4, T>& actual, LD r, LD g, LD b, LD a, LD tol,
-                 const char* what) {
+void expectColor(const glm::vec<4, T>& actual, LD r, LD g, LD b, LD a, LD tol, const char* what) {
   const LD e[4] = {r, g, b, a};
   for (int c = 0; c < 4; ++c)
     EXPECT_LE(std::fabs(static_cast<LD>(actual[c]) - e[c]), tol)
@@ -125,8 +124,8 @@ TYPED_TEST(LightingTerm, LightAmbientIgnoresGeometry) {
   const auto c = shade(setupOf<T>({l}, m), kOrigin<T>, v3<T>(0, 0, 1), false);
   // a_cm·a_cli: product u, accumulation onto 0 exact.
   const LD tol = 2 * unitRoundoff<T>();
-  expectColor(c.primary, 0.5L * LD(m.ambient.x), 0.25L * LD(m.ambient.y), LD(m.ambient.z), 1,
-              tol, "primary");
+  expectColor(c.primary, 0.5L * LD(m.ambient.x), 0.25L * LD(m.ambient.y), LD(m.ambient.z), 1, tol,
+              "primary");
 }
 
 TYPED_TEST(LightingTerm, DiffuseOnly) {
@@ -336,8 +335,8 @@ TYPED_TEST(LightingTerm, TwoSidedBackFace) {
   const glm::vec<3, T> n = v3<T>(0, 0, 1);
   const LD tol = 2 * unitRoundoff<T>();  // one product per channel, one sum
   auto c = shade(s, kOrigin<T>, n, true);
-  expectColor(c.primary, 0.125L + LD(back.diffuse.x), LD(back.diffuse.y), LD(back.diffuse.z),
-              0.5, tol, "back face, two-sided");
+  expectColor(c.primary, 0.125L + LD(back.diffuse.x), LD(back.diffuse.y), LD(back.diffuse.z), 0.5,
+              tol, "back face, two-sided");
   c = shade(s, kOrigin<T>, n, false);
   expectColor(c.primary, 0, 0, 0, 1, 0, "front face");
   s.key.twoSide = false;  // one-sided: the back face gets the front colour, lit with n
@@ -432,7 +431,8 @@ TYPED_TEST(LightingTerm, TermsSumToTheResult) {
   // (≤ 8 additions of terms ≤ 1: 8u).
   for (int ch = 0; ch < 3; ++ch) {
     LD sum = LD(t.emission[ch]) + LD(t.sceneAmbient[ch]);
-    for (const auto& l : t.lights) sum += LD(l.ambient[ch]) + LD(l.diffuse[ch]) + LD(l.specular[ch]);
+    for (const auto& l : t.lights)
+      sum += LD(l.ambient[ch]) + LD(l.diffuse[ch]) + LD(l.specular[ch]);
     sum = std::min(std::max(sum, 0.0L), 1.0L);
     EXPECT_NEAR(static_cast<double>(sum), static_cast<double>(c.primary[ch]),
                 static_cast<double>(8 * unitRoundoff<T>()));
@@ -492,8 +492,8 @@ TEST(MakeSetup, LightsAsGLStoresThem) {
   object.lights = std::vector<int>{2, 0};  // listed out of order: GL's order is 0, 2
   sc.objects = {object};
   scene::PreparedScene prepared;
-  prepared.eyeFromWorld = glm::lookAt(glm::vec3(3.0f, 4.0f, 5.0f), glm::vec3(0.0f),
-                                      glm::vec3(0.0f, 1.0f, 0.0f));
+  prepared.eyeFromWorld =
+      glm::lookAt(glm::vec3(3.0f, 4.0f, 5.0f), glm::vec3(0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
 
   const LightingSetup<float> f = makeSetup<float>(sc, prepared, 0);
   ASSERT_EQ(f.lights.size(), 2u);

@@ -81,7 +81,8 @@ LightEye<float> randomLight(Random& r) {
     l.spotExponent = r.chance(0.2) ? 0.0f : r.uniform(0.0f, 128.0f);
     // Aim near the points so that the cone edge crosses them.
     const glm::vec3 target(r.uniform(-5, 5), r.uniform(-5, 5), r.uniform(-15, -1));
-    const glm::vec3 from = positional ? glm::vec3(l.position) / l.position.w : -glm::vec3(l.position);
+    const glm::vec3 from =
+        positional ? glm::vec3(l.position) / l.position.w : -glm::vec3(l.position);
     glm::vec3 d = positional ? target - from : from;
     d = glm::normalize(d) + 0.3f * r.unit();
     l.spotDirection = d * r.uniform(0.5f, 2.0f);
@@ -182,8 +183,7 @@ void expectSpecializedIsGeneric() {
     const Lighting<T> lighting(setup);
     for (int k = 0; k < kPointsPerSetup; ++k) {
       const Point p = randomPoint(r);
-      const glm::vec<4, T> pos(T(p.position.x), T(p.position.y), T(p.position.z),
-                               T(p.position.w));
+      const glm::vec<4, T> pos(T(p.position.x), T(p.position.y), T(p.position.z), T(p.position.w));
       const glm::vec<3, T> n(T(p.normal.x), T(p.normal.y), T(p.normal.z));
       const LitColor<T> a = lighting.shade(pos, n, p.backFace);
       const LitColor<T> b = lighting.shadeGeneric(pos, n, p.backFace);
@@ -226,10 +226,10 @@ TEST(ReferenceRandom, FloatAgainstLongDoubleWithinTheDerivedBound) {
         // The bound runs the long double operations themselves.
         ASSERT_EQ(vb.value, vt) << "setup " << s << " point " << k << " channel " << c;
         const LD error = std::fabs(static_cast<LD>(vf) - vt);
-        ASSERT_LE(error, vb.error) << "setup " << s << " point " << k << " channel " << c
-                                   << ": float " << vf << ", long double "
-                                   << static_cast<double>(vt) << ", bound "
-                                   << static_cast<double>(vb.error);
+        ASSERT_LE(error, vb.error)
+            << "setup " << s << " point " << k << " channel " << c << ": float " << vf
+            << ", long double " << static_cast<double>(vt) << ", bound "
+            << static_cast<double>(vb.error);
         sampleUnstable = sampleUnstable || vb.unstable;
         maxError = std::max(maxError, error);
         if (vb.error > 0) {
@@ -256,11 +256,70 @@ TEST(ReferenceRandom, FloatAgainstLongDoubleWithinTheDerivedBound) {
   std::cout << summary.str() << "\n";
   RecordProperty("summary", summary.str());
   EXPECT_LE(maxRatio, 1.0L);
-  // The bound is not vacuous: somewhere the float error comes within a factor 20 of it
-  // (measured: see docs/lighting.md).
+  // The bound is not vacuous: somewhere the float error comes within a factor 20 of it.
+  // Measured with this seed: max ratio 0.976, median 0.054, 99.9th percentile 0.75.
   EXPECT_GE(maxRatioStable, 0.05L);
   // Discontinuities straddled by the bound are rare under this distribution.
   EXPECT_LT(unstable, samples / 20);
+}
+
+// The bound across a discontinuity: float and long double may fall on different sides, and
+// the bound must then cover the whole jump (and say so).
+void expectBoundHolds(const LightingSetup<float>& f, const glm::vec4& p, const glm::vec3& n,
+                      bool expectUnstable) {
+  const LightingSetup<LD> t = widen<LD>(f);
+  const LitColor<float> cf = shade(f, p, n, false);
+  const LitColor<LD> ct = shade(t, glm::vec<4, LD>(p), glm::vec<3, LD>(n), false);
+  const LitColor<B> cb = errorBound<FloatRounding>(boundedSetup<FloatRounding>(f, t), p, n, false);
+  bool unstable = false;
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_LE(std::fabs(static_cast<LD>(cf.primary[c]) - ct.primary[c]), cb.primary[c].error);
+    EXPECT_LE(std::fabs(static_cast<LD>(cf.secondary[c]) - ct.secondary[c]), cb.secondary[c].error);
+    unstable = unstable || cb.primary[c].unstable || cb.secondary[c].unstable;
+  }
+  EXPECT_EQ(unstable, expectUnstable);
+  if (expectUnstable) {
+    EXPECT_GE(cb.secondary.x.error, 0.25L);  // the whole specular term
+  }
+}
+
+TEST(ReferenceBound, CoversTheSpecularSwitchAtGrazingLight) {
+  // n·VP within rounding of 0 (n ⟂ VP up to float rounding): f_i may flip, and with it the
+  // whole specular term s_cm·s_cli·(n ⊙ ĥ)^s.
+  LightingSetup<float> s;
+  s.key.separateSpecular = true;
+  LightEye<float> l;
+  l.position = glm::vec4(0.8f, -0.6f, 0.0f, 0.0f);
+  l.specular = glm::vec4(1.0f);
+  s.lights = {l};
+  s.front.specular = glm::vec4(1.0f);
+  s.front.shininess = 0.0f;  // (n ⊙ ĥ)^0 = 1: the jump is the full product
+  s.back = s.front;
+  refreshKey(s);
+  expectBoundHolds(s, glm::vec4(0, 0, -5, 1), glm::vec3(0.6f, 0.8f, 0.0f), true);
+  // Well away from grazing, the same light is stable.
+  expectBoundHolds(s, glm::vec4(0, 0, -5, 1), glm::vec3(0.8f, -0.5f, 0.3f), false);
+}
+
+TEST(ReferenceBound, CoversTheSpotConeEdge) {
+  // Vertex exactly 30° off the spot axis: the float cos(30°) (Mesa's cosf) and the exact one
+  // differ by ~1e-8, as much as the computed spot dot may: the cone test is undecided.
+  LightingSetup<float> s;
+  s.key.separateSpecular = true;
+  LightEye<float> l;
+  l.position = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  l.specular = glm::vec4(1.0f);
+  l.diffuse = glm::vec4(1.0f);
+  l.spotDirection = glm::vec3(0.0f, 0.0f, -1.0f);
+  l.spotCutoff = 30.0f;
+  l.spotCosCutoff = spotCosCutoff<float>(30.0f);
+  s.lights = {l};
+  s.front.specular = glm::vec4(1.0f);
+  s.back = s.front;
+  refreshKey(s);
+  const float angle = 30.0f * 3.14159265358979f / 180.0f;
+  const glm::vec4 p(std::sin(angle), 0.0f, -std::cos(angle), 1.0f);
+  expectBoundHolds(s, p, glm::vec3(0.0f, 0.0f, 1.0f), true);
 }
 
 }  // namespace

@@ -35,8 +35,8 @@ struct HitCounts {
 };
 
 // Transforms, clips and rasterizes every triangle of `mesh` (no depth test) and counts hits.
-HitCounts countHits(const scene::Mesh& mesh, const glm::mat4& clipFromObject, int width,
-                    int height, bool yDown = true) {
+HitCounts countHits(const scene::Mesh& mesh, const glm::mat4& clipFromObject, int width, int height,
+                    bool yDown = true) {
   HitCounts h;
   h.width = width;
   h.height = height;
@@ -66,7 +66,8 @@ HitCounts countHits(const scene::Mesh& mesh, const glm::mat4& clipFromObject, in
       raster(v[i0], v[i1], v[i2]);
     } else if ((masks[i0] & masks[i1] & masks[i2]) == 0) {
       const auto polygon = clipTriangle(v[i0], v[i1], v[i2], any, viewport, keep);
-      for (std::size_t k = 2; k < polygon.size(); ++k) raster(polygon[k - 1], polygon[k], polygon[0]);
+      for (std::size_t k = 2; k < polygon.size(); ++k)
+        raster(polygon[k - 1], polygon[k], polygon[0]);
     }
   }
   return h;
@@ -151,8 +152,8 @@ TEST(ReferenceRaster, FillRuleIsBottomLeftInGlWindowCoordinates) {
     auto vertex = [&](float x, float y) {  // GL window coordinates → clip (identity matrices)
       return toWindow(glm::vec4((x - 32.0f) / 32.0f, (y - 32.0f) / 32.0f, 0.0f, 1.0f), viewport);
     };
-    const WindowVertex a = vertex(20.5f, 20.5f), b = vertex(30.5f, 20.5f),
-                       c = vertex(30.5f, 30.5f), d = vertex(20.5f, 30.5f);
+    const WindowVertex a = vertex(20.5f, 20.5f), b = vertex(30.5f, 20.5f), c = vertex(30.5f, 30.5f),
+                       d = vertex(20.5f, 30.5f);
     std::vector<int> hits(size * size, 0);
     for (const auto& [p, q, r] : {std::array{a, b, c}, std::array{a, c, d}}) {
       const auto s = setupTriangle(p, q, r, yDown, yDown, CullMode::None);
@@ -183,8 +184,8 @@ TEST(ReferenceRaster, SharedEdgesOfATessellatedPlaneHitEachPixelOnce) {
   for (bool yDown : {true, false}) {
     const HitCounts h = countHits(mesh, clipFromObject, width, height, yDown);
     std::vector<glm::dvec2> outline;
-    for (const glm::vec3 corner : {glm::vec3(-1, -1, 0), glm::vec3(1, -1, 0), glm::vec3(1, 1, 0),
-                                   glm::vec3(-1, 1, 0)})
+    for (const glm::vec3 corner :
+         {glm::vec3(-1, -1, 0), glm::vec3(1, -1, 0), glm::vec3(1, 1, 0), glm::vec3(-1, 1, 0)})
       outline.push_back(windowOf(clipFromObject, corner, width, height, yDown));
     int inside = 0;
     for (int y = 0; y < height; ++y) {
@@ -248,7 +249,8 @@ TEST(ReferenceRaster, PartitionsOfAPolygonCoverTheSamePixelsOnce) {
     const float r = radius(rng);
     const glm::vec2 centre(40.0f + (trial % 7) * 0.37f, 40.0f - (trial % 5) * 0.29f);
     std::vector<WindowVertex> polygon;
-    for (float a : angles) polygon.push_back(window(centre + r * glm::vec2(std::cos(a), std::sin(a))));
+    for (float a : angles)
+      polygon.push_back(window(centre + r * glm::vec2(std::cos(a), std::sin(a))));
     const WindowVertex middle = window(centre);
     std::vector<int> corner(size * size, 0), star(size * size, 0);
     auto add = [&](std::vector<int>& hits, const WindowVertex& a, const WindowVertex& b,
@@ -256,13 +258,15 @@ TEST(ReferenceRaster, PartitionsOfAPolygonCoverTheSamePixelsOnce) {
       const auto s = setupTriangle(a, b, c, true, true, CullMode::None);
       if (s) forEachCoveredPixel(s->edges, size, size, [&](int x, int y) { ++hits[y * size + x]; });
     };
-    for (std::size_t i = 2; i < polygon.size(); ++i) add(corner, polygon[0], polygon[i - 1], polygon[i]);
+    for (std::size_t i = 2; i < polygon.size(); ++i)
+      add(corner, polygon[0], polygon[i - 1], polygon[i]);
     for (std::size_t i = 0; i < polygon.size(); ++i)
       add(star, middle, polygon[i], polygon[(i + 1) % polygon.size()]);
     for (int i = 0; i < size * size; ++i) {
       ASSERT_LE(corner[i], 1) << "trial " << trial;
       ASSERT_LE(star[i], 1) << "trial " << trial;
-      ASSERT_EQ(corner[i], star[i]) << "trial " << trial << " pixel " << i % size << ", " << i / size;
+      ASSERT_EQ(corner[i], star[i])
+          << "trial " << trial << " pixel " << i % size << ", " << i / size;
     }
   }
 }
@@ -307,7 +311,9 @@ TEST(ReferenceClip, TriangleCrossingTheNearPlaneIsCutOnIt) {
              c = vertex({-1.0f, 0.3f, -3.0f});
   const unsigned mask = clipMask(a.clip) | clipMask(b.clip) | clipMask(c.clip);
   EXPECT_NE(mask & (1u << 4), 0u) << "the near plane is crossed";
-  const auto lerp = [](const Eye& out, const Eye& in, float t) { return Eye{out.p + t * (in.p - out.p)}; };
+  const auto lerp = [](const Eye& out, const Eye& in, float t) {
+    return Eye{out.p + t * (in.p - out.p)};
+  };
   const auto polygon = clipTriangle(a, b, c, mask, viewport, lerp);
   ASSERT_GE(polygon.size(), 4u);
   int created = 0;
@@ -318,8 +324,8 @@ TEST(ReferenceClip, TriangleCrossingTheNearPlaneIsCutOnIt) {
       EXPECT_GE(planeDistance(v.clip, plane), -4e-6f) << "plane " << plane;
     if (v.created) {
       ++created;
-      const float d = std::min(planeDistance(v.clip, 4), std::min(planeDistance(v.clip, 0),
-                                                                  planeDistance(v.clip, 1)));
+      const float d = std::min(planeDistance(v.clip, 4),
+                               std::min(planeDistance(v.clip, 0), planeDistance(v.clip, 1)));
       EXPECT_LT(std::fabs(d), 4e-6f) << "a new vertex lies on a plane it was cut by";
     }
   }
@@ -339,10 +345,10 @@ TEST(ReferenceClip, FloorThroughTheNearPlaneCoversTheScreenOnce) {
   spec.divisions = 6;
   const scene::Mesh mesh = scene::generateMesh(spec);
   const glm::mat4 projection = glm::perspective(glm::radians(70.0f), 1.3f, 0.2f, 50.0f);
-  const glm::mat4 model = glm::scale(
-      glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, -1.0f, -5.0f)),
-                  glm::radians(-90.0f), glm::vec3(1, 0, 0)),
-      glm::vec3(20.0f));
+  const glm::mat4 model =
+      glm::scale(glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, -1.0f, -5.0f)),
+                             glm::radians(-90.0f), glm::vec3(1, 0, 0)),
+                 glm::vec3(20.0f));
   const int width = 130, height = 100;
   const HitCounts h = countHits(mesh, mesaMultiply(projection, model), width, height);
   int covered = 0;
@@ -448,8 +454,8 @@ TEST(ReferenceRenderer, FlatShadingTakesTheLastVertexOfEachTriangle) {
       const std::size_t i = out.index(x, y);
       if (out.object[i] == kNoObject) continue;
       const std::uint32_t last = mesh.indices[std::size_t(out.triangle[i]) * 3 + 2];
-      const glm::dvec4 p = eyePosition<double>(f.prepared.objects[0].eyeFromObject,
-                                               mesh.positions[last]);
+      const glm::dvec4 p =
+          eyePosition<double>(f.prepared.objects[0].eyeFromObject, mesh.positions[last]);
       ASSERT_EQ(out.colorT[i], glm::dvec4(p.x, p.y, p.z, 1.0)) << "(" << x << ", " << y << ")";
       ++checked;
     }
@@ -539,7 +545,8 @@ TEST(ReferenceRenderer, NearerObjectWinsTheDepthTest) {
       renderWith<float>(f.scene, f.prepared, {}, positionAsColour<float>());
   int differ = 0;
   for (std::size_t i = 0; i < out.object.size(); ++i) {
-    const int a = out.object[i], b = swapped.object[i] == kNoObject ? kNoObject : 1 - swapped.object[i];
+    const int a = out.object[i],
+              b = swapped.object[i] == kNoObject ? kNoObject : 1 - swapped.object[i];
     differ += a != b;
   }
   EXPECT_EQ(differ, 0);
@@ -547,13 +554,19 @@ TEST(ReferenceRenderer, NearerObjectWinsTheDepthTest) {
 
 TEST(ReferenceRenderer, CoverageIsTheSameForEveryPrecisionAndDeterministic) {
   Fixture f = makeFixture(scene::MeshKind::Sphere, scene::Shade::Smooth, 120, 90);
-  f.scene.camera.eye = {0.2f, 0.1f, 1.3f};  // close: the sphere crosses the near plane and the edges
+  f.scene.camera.eye = {0.2f, 0.1f,
+                        1.3f};  // close: the sphere crosses the near plane and the edges
   f.scene.camera.zNear = 0.5f;
   f.prepared = scene::prepare(f.scene);
   const auto a = renderWith<float>(f.scene, f.prepared, {}, positionAsColour<float>());
   const auto b = renderWith<double>(f.scene, f.prepared, {}, positionAsColour<double>());
   const auto c = renderWith<long double>(f.scene, f.prepared, {}, positionAsColour<long double>());
-  const auto again = renderWith<float>(f.scene, f.prepared, {}, positionAsColour<float>());
+  RenderOptions oneThread, threeThreads;
+  oneThread.threads = 1;
+  threeThreads.threads = 3;
+  const auto again = renderWith<float>(f.scene, f.prepared, oneThread, positionAsColour<float>());
+  const auto banded =
+      renderWith<long double>(f.scene, f.prepared, threeThreads, positionAsColour<long double>());
   EXPECT_EQ(a.object, b.object);
   EXPECT_EQ(a.object, c.object);
   EXPECT_EQ(a.depth, c.depth);
@@ -561,6 +574,9 @@ TEST(ReferenceRenderer, CoverageIsTheSameForEveryPrecisionAndDeterministic) {
   EXPECT_EQ(a.colorT, again.colorT);
   EXPECT_EQ(a.color.pixels, again.color.pixels);
   EXPECT_EQ(a.depth, again.depth);
+  EXPECT_EQ(a.fragments, again.fragments);
+  EXPECT_EQ(c.colorT, banded.colorT);  // any number of threads: the same bits
+  EXPECT_EQ(c.object, banded.object);
 }
 
 TEST(ReferenceRenderer, Rgba8RoundsHalfToEvenAndSaturates) {
@@ -569,10 +585,10 @@ TEST(ReferenceRenderer, Rgba8RoundsHalfToEvenAndSaturates) {
   EXPECT_EQ(toUnorm8(2.0f), 255);
   EXPECT_EQ(toUnorm8(-0.5f), 0);
   EXPECT_EQ(toUnorm8(std::numeric_limits<float>::quiet_NaN()), 0);
-  EXPECT_EQ(toUnorm8(0.5), 128);          // 127.5: the even neighbour
-  EXPECT_EQ(toUnorm8(2.5 / 255.0), 2);    // 2.5 (in double): even
+  EXPECT_EQ(toUnorm8(0.5), 128);        // 127.5: the even neighbour
+  EXPECT_EQ(toUnorm8(2.5 / 255.0), 2);  // 2.5 (in double): even
   EXPECT_EQ(toUnorm8(3.5 / 255.0), 4);
-  EXPECT_EQ(toUnorm8(0.1f), 26);          // 25.5000004: not a tie
+  EXPECT_EQ(toUnorm8(0.1f), 26);  // 25.5000004: not a tie
   Fixture f = makeFixture(scene::MeshKind::Plane, scene::Shade::Flat);
   RenderOptions options;
   options.rgba8 = true;
@@ -587,10 +603,10 @@ TEST(ReferenceRenderer, Rgba8RoundsHalfToEvenAndSaturates) {
 TEST(ReferenceRaster, DepthIsRoundedToTwentyFourBits) {
   EXPECT_EQ(depthToUnorm24(0.0f), 0u);
   EXPECT_EQ(depthToUnorm24(1.0f), 0xFFFFFFu);
-  EXPECT_EQ(depthToUnorm24(1.5f), 0xFFFFFFu);   // clamped
+  EXPECT_EQ(depthToUnorm24(1.5f), 0xFFFFFFu);  // clamped
   EXPECT_EQ(depthToUnorm24(-0.1f), 0u);
-  EXPECT_EQ(depthToUnorm24(0.5f), 8388608u);    // 8388607.5 in float: the even neighbour
-  EXPECT_EQ(depthToUnorm24(0.25f), 4194304u);   // 4194303.75
+  EXPECT_EQ(depthToUnorm24(0.5f), 8388608u);   // 8388607.5 in float: the even neighbour
+  EXPECT_EQ(depthToUnorm24(0.25f), 4194304u);  // 4194303.75
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -598,7 +614,8 @@ TEST(ReferenceRaster, DepthIsRoundedToTwentyFourBits) {
 
 TEST(ReferenceTransform, ClipPositionIsTheColumnChainOfMesasProduct) {
   const glm::mat4 p = glm::perspective(glm::radians(45.0f), 1.25f, 0.1f, 100.0f);
-  const glm::mat4 mv = glm::lookAt(glm::vec3(1.1f, 2.3f, 4.7f), glm::vec3(0.1f), glm::vec3(0, 1, 0));
+  const glm::mat4 mv =
+      glm::lookAt(glm::vec3(1.1f, 2.3f, 4.7f), glm::vec3(0.1f), glm::vec3(0, 1, 0));
   const glm::mat4 mvp = mesaMultiply(p, mv);
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) {
@@ -626,7 +643,8 @@ TEST(ReferenceTransform, NormalsUseTheInverseTranspose) {
   mv = glm::scale(mv, glm::vec3(2.0f, 0.5f, 1.5f));
   const glm::vec3 tangent(1.0f, -1.0f, 0.0f), normal = glm::normalize(glm::vec3(1.0f, 1.0f, 0.3f));
   const glm::dvec3 eyeTangent = glm::dmat3(glm::mat3(mv)) * glm::dvec3(tangent);
-  for (auto mode : {scene::NormalMode::None, scene::NormalMode::Normalize, scene::NormalMode::Rescale}) {
+  for (auto mode :
+       {scene::NormalMode::None, scene::NormalMode::Normalize, scene::NormalMode::Rescale}) {
     const auto nl = eyeNormal(makeNormalTransform<long double>(mv, mode), normal);
     const auto nf = eyeNormal(makeNormalTransform<float>(mv, mode), normal);
     const glm::dvec3 l(double(nl.x), double(nl.y), double(nl.z));

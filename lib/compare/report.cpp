@@ -1,0 +1,459 @@
+#include "compare/report.h"
+
+#include "compare/heatmap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <sstream>
+
+namespace lightlab::compare {
+
+bool SceneResult::pass() const {
+  if (!error.empty()) return false;
+  for (const auto& l : levels)
+    if (!l.comparison.pass) return false;
+  return true;
+}
+
+bool SceneResult::explained() const {
+  if (!error.empty()) return false;
+  for (const auto& l : levels)
+    if (!l.comparison.pass && l.expected.empty()) return false;
+  return true;
+}
+
+nlohmann::json toJson(const Comparison& c) {
+  using nlohmann::json;
+  auto metrics = [](const Metrics& m) {
+    json j = {{"pixels", m.pixels},
+              {"max_abs", m.maxAbs},
+              {"mean_abs", m.meanAbs},
+              {"rms", m.rms},
+              {"psnr_db", std::isfinite(m.psnr) ? json(m.psnr) : json("inf")},
+              {"values_over_threshold", m.valuesOverThreshold},
+              {"exact_pixels", m.exactPixels},
+              {"within_1_unit_pixels", m.within1Pixels}};
+    if (m.worstX >= 0)
+      j["worst"] = {{"x", m.worstX},
+                    {"y", m.worstY},
+                    {"channel", "RGB"[m.worstChannel]},
+                    {"gl", m.worstGl},
+                    {"reference", m.worstReference}};
+    j["ulp_histogram"] = m.ulpHistogram;
+    return j;
+  };
+  json parts = json::array();
+  for (const auto& p : c.tolerance.parts)
+    parts.push_back({{"name", p.name}, {"value", p.value}, {"derivation", p.derivation}});
+  json classes;
+  for (int k = 0; k < kPixelClassCount; ++k)
+    classes[name(PixelClass(k))] = c.classCounts[std::size_t(k)];
+  return {{"verdict", c.verdict},
+          {"pass", c.pass},
+          {"size", {c.width, c.height}},
+          {"classes", classes},
+          {"interior", metrics(c.interior)},
+          {"edge", metrics(c.edge)},
+          {"unstable", metrics(c.unstable)},
+          {"tolerance",
+           {{"unit", c.tolerance.unit},
+            {"threshold", c.tolerance.threshold()},
+            {"fail_fraction", c.tolerance.failFraction},
+            {"parts", parts}}}};
+}
+
+nlohmann::json toJson(const SceneResult& r) {
+  nlohmann::json levels = nlohmann::json::array();
+  for (const auto& l : r.levels) {
+    nlohmann::json j = toJson(l.comparison);
+    j["level"] = l.level;
+    j["what"] = l.what;
+    j["gl_seconds"] = l.glSeconds;
+    j["reference_seconds"] = l.referenceSeconds;
+    j["images"] = l.images;
+    j["heatmap_scale"] = l.heatmapScale;
+    if (!l.expected.empty()) j["expected_deviation"] = l.expected;
+    levels.push_back(j);
+  }
+  return {{"scene", r.scene},
+          {"title", r.title},
+          {"scene_hash", r.sceneHash},
+          {"pass", r.pass()},
+          {"explained", r.explained()},
+          {"error", r.error},
+          {"coverage_mismatches", r.coverageMismatches},
+          {"levels", levels},
+          {"provenance", r.provenance.fields}};
+}
+
+std::string summary(const SceneResult& r) {
+  std::ostringstream s;
+  if (!r.error.empty()) {
+    s << r.scene << ": ERROR: " << r.error << "\n";
+    return s.str();
+  }
+  s << r.scene << ": "
+    << (r.pass()        ? "PASS"
+        : r.explained() ? "FAIL (expected)"
+                        : "FAIL")
+    << "  (coverage mismatches: " << r.coverageMismatches << ")\n";
+  for (const auto& l : r.levels) {
+    const auto& m = l.comparison.interior;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "  %-14s %-4s interior %zu px: max %.3g (threshold %.3g %s), mean %.3g, "
+                  "exact %.2f%%, over %zu",
+                  l.level.c_str(), l.comparison.pass ? "PASS" : "FAIL", m.pixels, m.maxAbs,
+                  l.comparison.tolerance.threshold(), l.comparison.tolerance.unit.c_str(),
+                  m.meanAbs, m.pixels ? 100.0 * double(m.exactPixels) / double(m.pixels) : 100.0,
+                  m.valuesOverThreshold);
+    s << line;
+    if (m.worstX >= 0)
+      s << "; worst (" << m.worstX << ", " << m.worstY << ") "
+        << "RGB"[m.worstChannel] << " GL " << m.worstGl << " reference " << m.worstReference;
+    if (!l.expected.empty()) s << " [expected: " << l.expected << "]";
+    s << "\n";
+  }
+  return s.str();
+}
+
+bool parseExpected(const std::string& text, const std::string& fileName,
+                   std::vector<ExpectedDeviation>& out, std::string& error) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    error = fileName + ": " + e.what();
+    return false;
+  }
+  const nlohmann::json* list = &j;
+  if (j.is_object() && j.contains("deviations")) list = &j["deviations"];
+  if (!list->is_array()) {
+    error = fileName + ": expected a JSON array of deviations (or {\"deviations\": [...]})";
+    return false;
+  }
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const auto& e = (*list)[i];
+    ExpectedDeviation d;
+    auto field = [&](const char* key, std::string& dst, bool required) {
+      if (e.contains(key) && e[key].is_string()) {
+        dst = e[key].get<std::string>();
+        return true;
+      }
+      if (!required) return true;
+      error = fileName + ": deviations[" + std::to_string(i) + "]: missing string '" + key + "'";
+      return false;
+    };
+    if (!e.is_object()) {
+      error = fileName + ": deviations[" + std::to_string(i) + "]: expected an object";
+      return false;
+    }
+    if (!field("scene", d.scene, true) || !field("level", d.level, true) ||
+        !field("what", d.what, true) || !field("why", d.why, true) ||
+        !field("reproduction", d.reproduction, true))
+      return false;
+    out.push_back(d);
+  }
+  return true;
+}
+
+void applyExpected(ConformReport& report) {
+  for (const auto& d : report.expected) {
+    bool used = false, present = false;
+    for (auto& s : report.scenes) {
+      if (s.scene != d.scene) continue;
+      for (auto& l : s.levels) {
+        if (l.level != d.level) continue;
+        present = true;
+        if (!l.comparison.pass) {
+          l.expected = d.why;
+          used = true;
+        }
+      }
+    }
+    if (present && !used)
+      report.staleExpected.push_back(d.scene + " / " + d.level + ": " + d.what +
+                                     " — no longer happens");
+  }
+}
+
+std::vector<std::string> diffBaseline(const ConformReport& report, const nlohmann::json& old) {
+  std::map<std::string, bool> before;
+  if (old.contains("scenes") && old["scenes"].is_array())
+    for (const auto& s : old["scenes"])
+      if (s.contains("levels"))
+        for (const auto& l : s["levels"])
+          before[s.value("scene", "") + " / " + l.value("level", "")] = l.value("pass", false);
+  std::vector<std::string> regressions, fixes, added;
+  for (const auto& s : report.scenes)
+    for (const auto& l : s.levels) {
+      const std::string key = s.scene + " / " + l.level;
+      auto it = before.find(key);
+      if (it == before.end())
+        added.push_back("new: " + key + (l.comparison.pass ? " (pass)" : " (FAIL)"));
+      else if (it->second && !l.comparison.pass)
+        regressions.push_back("REGRESSION: " + key + " passed before, fails now");
+      else if (!it->second && l.comparison.pass)
+        fixes.push_back("fixed: " + key + " failed before, passes now");
+    }
+  std::vector<std::string> out = regressions;
+  out.insert(out.end(), fixes.begin(), fixes.end());
+  out.insert(out.end(), added.begin(), added.end());
+  return out;
+}
+
+nlohmann::json toJson(const ConformReport& r) {
+  nlohmann::json scenes = nlohmann::json::array();
+  for (const auto& s : r.scenes) scenes.push_back(toJson(s));
+  std::size_t pass = 0, explained = 0;
+  for (const auto& s : r.scenes) {
+    pass += s.pass();
+    explained += !s.pass() && s.explained();
+  }
+  return {{"scenes", scenes},
+          {"summary",
+           {{"scenes", r.scenes.size()},
+            {"pass", pass},
+            {"fail_expected", explained},
+            {"fail_unexplained", r.scenes.size() - pass - explained}}},
+          {"stale_expected", r.staleExpected},
+          {"changes", r.changes},
+          {"seconds", r.seconds},
+          {"provenance", r.provenance.fields}};
+}
+
+namespace {
+
+std::string verdictCell(const LevelResult& l) {
+  if (l.comparison.pass) return "<td class=pass>PASS</td>";
+  if (!l.expected.empty())
+    return "<td class=expected title='" + htmlEscape(l.expected) + "'>expected</td>";
+  return "<td class=fail>FAIL</td>";
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+std::string provenanceTable(const Provenance& p) {
+  std::ostringstream h;
+  h << "<table class=prov>";
+  for (const auto& [k, v] : p.fields)
+    h << "<tr><th>" << htmlEscape(k) << "</th><td>" << htmlEscape(v) << "</td></tr>";
+  h << "</table>";
+  return h.str();
+}
+
+}  // namespace
+
+std::string indexHtml(const ConformReport& r) {
+  std::set<std::string> levelSet;
+  std::vector<std::string> levels;
+  for (const auto& s : r.scenes)
+    for (const auto& l : s.levels)
+      if (levelSet.insert(l.level).second) levels.push_back(l.level);
+  std::size_t pass = 0, explained = 0;
+  for (const auto& s : r.scenes) {
+    pass += s.pass();
+    explained += !s.pass() && s.explained();
+  }
+  std::ostringstream h;
+  h << htmlHead("lightlab conformance") << "<h1>Conformance: genuine GL against the reference</h1>"
+    << "<p class=sub>" << r.scenes.size() << " scenes: " << pass << " pass, " << explained
+    << " fail as known deviations explain, " << (r.scenes.size() - pass - explained)
+    << " fail unexplained. Only interior pixels decide; the tolerance of each level is the sum "
+       "of the parts shown on each scene's page (docs/tolerance.md). "
+    << formatMs(r.seconds) << " in all.</p>\n";
+  if (!r.changes.empty()) {
+    h << "<h2>Changes since the baseline</h2><ul>";
+    for (const auto& c : r.changes) h << "<li>" << htmlEscape(c) << "</li>";
+    h << "</ul>";
+  }
+  if (!r.staleExpected.empty()) {
+    h << "<h2>Known deviations that no longer happen</h2><ul>";
+    for (const auto& c : r.staleExpected) h << "<li>" << htmlEscape(c) << "</li>";
+    h << "</ul>";
+  }
+  h << "<table><tr><th>scene</th><th>coverage mismatches</th>";
+  for (const auto& l : levels) h << "<th>" << htmlEscape(l) << "</th><th>max error</th>";
+  h << "</tr>\n";
+  for (const auto& s : r.scenes) {
+    h << "<tr><th style='text-align:left'><a href='" << htmlEscape(s.scene) << "/index.html'>"
+      << htmlEscape(s.scene) << "</a></th>";
+    if (!s.error.empty()) {
+      h << "<td class=fail colspan=" << 1 + 2 * levels.size() << ">" << htmlEscape(s.error)
+        << "</td></tr>\n";
+      continue;
+    }
+    h << "<td>" << s.coverageMismatches << "</td>";
+    for (const auto& name : levels) {
+      auto it = std::find_if(s.levels.begin(), s.levels.end(),
+                             [&](const LevelResult& l) { return l.level == name; });
+      if (it == s.levels.end()) {
+        h << "<td colspan=2>—</td>";
+        continue;
+      }
+      h << verdictCell(*it) << "<td>" << number(it->comparison.interior.maxAbs) << "</td>";
+    }
+    h << "</tr>\n";
+  }
+  h << "</table>\n<h2>Provenance</h2>" << provenanceTable(r.provenance) << htmlFoot();
+  return h.str();
+}
+
+std::string scenePageHtml(const SceneResult& s, const Provenance& p) {
+  std::ostringstream h;
+  h << htmlHead("lightlab: " + s.scene) << "<p><a href='../index.html'>← all scenes</a></p><h1>"
+    << htmlEscape(s.title.empty() ? s.scene : s.title) << "</h1><p class=sub><code>"
+    << htmlEscape(s.scene) << "</code> · " << htmlEscape(s.notice) << "</p>\n";
+  if (!s.error.empty()) h << "<p class=fail>" << htmlEscape(s.error) << "</p>";
+  h << "<p>Coverage: " << s.coverageMismatches
+    << " pixels covered by exactly one of the two renderers.</p>\n";
+  for (const auto& l : s.levels) {
+    const Comparison& c = l.comparison;
+    h << "<h2>" << htmlEscape(l.level) << ": "
+      << (c.pass                ? "<span class=pass>PASS</span>"
+          : !l.expected.empty() ? "<span class=expected>FAIL (expected)</span>"
+                                : "<span class=fail>FAIL</span>")
+      << "</h2><p>" << htmlEscape(l.what) << "</p>";
+    if (!l.expected.empty()) h << "<p>Known deviation: " << htmlEscape(l.expected) << "</p>";
+    h << "<div class=row>";
+    for (const auto& img : l.images) {
+      if (img.size() < 4 || img.substr(img.size() - 4) != ".png") continue;
+      h << "<figure><img src='" << htmlEscape(img) << "' alt='" << htmlEscape(img)
+        << "'><figcaption>" << htmlEscape(img) << "</figcaption></figure>";
+    }
+    h << "</div>" << legendSvg(l.heatmapScale, c.tolerance.unit);
+    h << "<table><tr><th>class</th><th>pixels</th><th>max</th><th>mean</th><th>RMS</th>"
+         "<th>PSNR dB</th><th>exact</th><th>within 1 unit</th><th>values over</th>"
+         "<th>worst (x, y, channel): GL / reference</th></tr>";
+    auto row = [&](const char* name, const Metrics& m) {
+      h << "<tr><th>" << name << "</th><td>" << m.pixels << "</td><td>" << number(m.maxAbs)
+        << "</td><td>" << number(m.meanAbs) << "</td><td>" << number(m.rms) << "</td><td>"
+        << (std::isfinite(m.psnr) ? number(m.psnr) : "∞") << "</td><td>" << m.exactPixels
+        << "</td><td>" << m.within1Pixels << "</td><td>" << m.valuesOverThreshold << "</td><td>";
+      if (m.worstX >= 0)
+        h << "(" << m.worstX << ", " << m.worstY << ", "
+          << "RGB"[m.worstChannel] << "): " << number(m.worstGl) << " / "
+          << number(m.worstReference);
+      h << "</td></tr>";
+    };
+    row("interior", c.interior);
+    row("edge", c.edge);
+    row("unstable", c.unstable);
+    h << "</table><p>Pixel classes: ";
+    for (int k = 0; k < kPixelClassCount; ++k)
+      h << name(PixelClass(k)) << " " << c.classCounts[std::size_t(k)]
+        << (k + 1 < kPixelClassCount ? ", " : "");
+    h << ". Threshold " << number(c.tolerance.threshold()) << " " << htmlEscape(c.tolerance.unit)
+      << " (interior values over it: at most " << number(c.tolerance.failFraction * 100)
+      << "%):</p><ul>";
+    for (const auto& part : c.tolerance.parts)
+      h << "<li>" << htmlEscape(part.name) << ": " << number(part.value) << " — "
+        << htmlEscape(part.derivation) << "</li>";
+    h << "</ul><p>Run time: GL " << formatMs(l.glSeconds) << ", reference "
+      << formatMs(l.referenceSeconds) << ".</p>\n";
+    if (c.unstable.pixels == 0 && c.interior.pixels > 0 && l.comparison.tolerance.unit == "float") {
+      h << "<p>ulp histogram (interior and edge values): ";
+      for (std::size_t b = 0; b < c.interior.ulpHistogram.size(); ++b)
+        if (c.interior.ulpHistogram[b])
+          h << (b == 0   ? std::string("0")
+                : b == 1 ? std::string("1")
+                         : std::to_string(1u << (b - 1)) + "+")
+            << ": " << c.interior.ulpHistogram[b] << " · ";
+      h << "</p>";
+    }
+  }
+  h << "<h2>Provenance</h2>" << provenanceTable(p) << htmlFoot();
+  return h.str();
+}
+
+std::string junitXml(const ConformReport& r) {
+  std::ostringstream x;
+  std::size_t tests = 0, failures = 0;
+  for (const auto& s : r.scenes) {
+    tests += std::max<std::size_t>(1, s.levels.size());
+    for (const auto& l : s.levels) failures += !l.comparison.pass && l.expected.empty();
+    failures += !s.error.empty();
+  }
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"lightlab conform\" tests=\""
+    << tests << "\" failures=\"" << failures << "\" time=\"" << r.seconds << "\">\n";
+  for (const auto& s : r.scenes) {
+    if (!s.error.empty()) {
+      x << "  <testcase classname=\"" << htmlEscape(s.scene)
+        << "\" name=\"run\"><failure message=\"" << htmlEscape(s.error) << "\"/></testcase>\n";
+      continue;
+    }
+    for (const auto& l : s.levels) {
+      x << "  <testcase classname=\"" << htmlEscape(s.scene) << "\" name=\"" << htmlEscape(l.level)
+        << "\" time=\"" << (l.glSeconds + l.referenceSeconds) << "\">";
+      if (!l.comparison.pass && l.expected.empty())
+        x << "<failure message=\"" << htmlEscape(l.comparison.verdict) << "\"/>";
+      else if (!l.comparison.pass)
+        x << "<skipped message=\"known deviation: " << htmlEscape(l.expected) << "\"/>";
+      x << "</testcase>\n";
+    }
+  }
+  x << "</testsuite>\n";
+  return x.str();
+}
+
+std::string htmlEscape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string htmlHead(const std::string& title) {
+  return "<!doctype html>\n<html lang=en><head><meta charset=utf-8><title>" + htmlEscape(title) +
+         "</title>\n<style>\n"
+         "body{font:15px/1.45 system-ui,sans-serif;margin:2em;color:#222;background:#fafafa}\n"
+         "h1{margin:0 0 .2em}.sub{color:#555;max-width:60em}\n"
+         ".grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(270px,1fr));gap:1.2em}\n"
+         "figure{margin:0;background:#fff;border:1px solid #ddd;border-radius:6px;padding:7px}\n"
+         "figure img{display:block;width:256px;height:auto;image-rendering:pixelated;"
+         "background:#000}\n"
+         "figcaption{font-size:13px;margin-top:.4em}figcaption p{margin:.3em 0 0;color:#444}\n"
+         ".sec{color:#777}.missing{width:256px;height:256px;display:flex;align-items:center;"
+         "justify-content:center;text-align:center;background:#eee;color:#666;font-size:13px}\n"
+         "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;"
+         "text-align:right}\n.pass{color:#1a7f37}.fail{color:#cf222e;font-weight:bold}"
+         ".expected{color:#9a6700}\n.row{display:flex;flex-wrap:wrap;gap:8px}.row figure img"
+         "{width:256px}\n.prov th{text-align:left}.prov td{text-align:left}\n"
+         "</style></head><body>\n";
+}
+
+std::string htmlFoot() { return "</body></html>\n"; }
+
+std::string formatMs(double seconds) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f ms", seconds * 1e3);
+  return buf;
+}
+
+}  // namespace lightlab::compare

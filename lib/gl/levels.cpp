@@ -1,0 +1,266 @@
+// Feedback (vertex level) and probe points (equation level) through the Driver's state code.
+#include "gl/levels.h"
+
+#include "gl/api.h"
+#include "gl/driver_session.h"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace lightlab::gl {
+namespace {
+
+// Floats hold every integer up to 2^24 exactly: the largest index a pass-through token (a
+// float) carries unambiguously.
+constexpr std::size_t kMaxFeedbackVertices = std::size_t(1) << 24;
+// Vertices per feedback round: GL_PASS_THROUGH_TOKEN + index, GL_POINT_TOKEN + x y z r g b a.
+constexpr std::size_t kFeedbackFloatsPerVertex = 2 + 1 + 3 + 4;
+constexpr std::size_t kFeedbackChunk = 1 << 16;
+
+bool isSoftpipe(const Backend& backend) { return backend.info().renderer.rfind("softpipe", 0) == 0; }
+
+// Reads one feedback round: pass-through tokens carry the vertex index, each followed by the
+// point's GL_3D_COLOR data unless the point was clipped. Returns an error, empty when the
+// buffer has the expected shape.
+std::string parseFeedback(const float* data, std::size_t size, std::size_t first,
+                          std::size_t count, std::vector<FeedbackVertex>& vertices) {
+  std::size_t at = 0;
+  std::size_t current = SIZE_MAX;  // vertex of the last pass-through, SIZE_MAX: none yet
+  while (at < size) {
+    const float token = data[at];
+    if (token == float(GL_PASS_THROUGH_TOKEN)) {
+      if (at + 1 >= size) return "feedback ends inside a pass-through";
+      const float index = data[at + 1];
+      current = std::size_t(index);
+      if (float(current) != index || current < first || current >= first + count)
+        return "pass-through token " + std::to_string(index) + " is not a vertex of this round";
+      at += 2;
+    } else if (token == float(GL_POINT_TOKEN)) {
+      if (at + 8 > size) return "feedback ends inside a point";
+      if (current == SIZE_MAX || vertices[current].present)
+        return "a feedback point without its own pass-through token";
+      FeedbackVertex& v = vertices[current];
+      v.present = true;
+      v.window = {data[at + 1], data[at + 2], data[at + 3]};
+      v.color = {data[at + 4], data[at + 5], data[at + 6], data[at + 7]};
+      at += 8;
+    } else {
+      return "unexpected feedback token " + std::to_string(token) + " at " + std::to_string(at);
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
+                                    const scene::PreparedScene& prepared,
+                                    const DrawOptions& options) {
+  FeedbackResult result;
+  if (isSoftpipe(backend)) {
+    result.error =
+        "feedback mode refused on softpipe: it crashes (segfault) in GL_FEEDBACK with "
+        "GL_3D_COLOR in this Mesa (LLVMPIPE.md); run the vertex level on llvmpipe";
+    return result;
+  }
+  DriverSession session(backend, result.trace, result.error, options);
+  if (!session.begin(scene, prepared)) return result;
+  for (std::size_t k = 0; k < prepared.objects.size(); ++k) {
+    if (prepared.objects[k].mesh->positions.size() > kMaxFeedbackVertices) {
+      result.error = "objects[" + std::to_string(k) + "]: " +
+                     std::to_string(prepared.objects[k].mesh->positions.size()) +
+                     " vertices, feedback indexes at most 2^24 (a float pass-through token)";
+      return result;
+    }
+  }
+
+  // Viewport (window coordinates depend on it); nothing is cleared: no pixel is drawn.
+  session.viewportAndDither();
+  session.lightModel();
+  session.projection(false);
+  session.lights();
+
+  Gl& gl = session.gl();
+  std::vector<float> buffer;
+  bool inFeedback = false;
+  result.objects.resize(scene.objects.size());
+  for (std::size_t k = 0; k < scene.objects.size() && session.ok(); ++k) {
+    const scene::Mesh& mesh = *prepared.objects[k].mesh;
+    FeedbackObject& object = result.objects[k];
+    object.vertices.assign(mesh.positions.size(), {});
+    session.objectState(k);
+    session.modelview(prepared.objects[k].eyeFromObject);
+    if (mesh.positions.empty()) continue;
+    session.meshArrays(mesh);
+    for (std::size_t first = 0; first < mesh.positions.size() && session.ok();
+         first += kFeedbackChunk) {
+      const std::size_t count = std::min(kFeedbackChunk, mesh.positions.size() - first);
+      // One spare float: a buffer exactly full cannot be told from one that overflowed.
+      buffer.assign(count * kFeedbackFloatsPerVertex + 1, 0.0f);
+      gl.feedbackBuffer(GLsizei(buffer.size()), GL_3D_COLOR, buffer.data(), "feedback");
+      gl.renderMode(GL_FEEDBACK);
+      inFeedback = gl.ok();
+      for (std::size_t i = first; i < first + count && gl.ok(); ++i) {
+        gl.passThrough(float(i));
+        gl.drawPoints(GLint(i), 1);
+      }
+      const GLint written = gl.renderMode(GL_RENDER);
+      if (!gl.ok()) break;
+      inFeedback = false;
+      if (written < 0 || std::size_t(written) >= buffer.size()) {
+        result.error = "feedback buffer overflow (" + std::to_string(buffer.size()) + " floats)";
+        break;
+      }
+      const std::string parsed =
+          parseFeedback(buffer.data(), std::size_t(written), first, count, object.vertices);
+      if (!parsed.empty()) {
+        result.error = "objects[" + std::to_string(k) + "]: " + parsed;
+        break;
+      }
+    }
+    for (const FeedbackVertex& v : object.vertices) object.clipped += v.present ? 0 : 1;
+  }
+  if (inFeedback) {
+    // A GL error inside feedback mode: leave the context rendering again (recorded, so that the
+    // trace shows every call).
+    result.trace.calls.push_back({"glRenderMode", {EnumArg{GL_RENDER, "GL_RENDER"}}});
+    session.api().glRenderMode(GL_RENDER);
+  }
+  return result;
+}
+
+ProbeResult probePoints(Backend& backend, const scene::Scene& scene,
+                        const scene::PreparedScene& prepared,
+                        const std::vector<std::uint32_t>& objectIndices,
+                        const std::vector<glm::vec3>& eyePositions,
+                        const std::vector<glm::vec3>& eyeNormals,
+                        const std::vector<glm::ivec2>& pixels,
+                        const std::vector<std::uint8_t>& backFacing, const DrawOptions& options) {
+  ProbeResult result;
+  const std::size_t n = eyePositions.size();
+  const int width = backend.width(), height = backend.height();
+  if (objectIndices.size() != n || eyeNormals.size() != n || pixels.size() != n ||
+      (!backFacing.empty() && backFacing.size() != n)) {
+    result.error = "probe arrays disagree: " + std::to_string(objectIndices.size()) +
+                   " objects, " + std::to_string(n) + " positions, " +
+                   std::to_string(eyeNormals.size()) + " normals, " +
+                   std::to_string(pixels.size()) + " pixels, " +
+                   std::to_string(backFacing.size()) + " facings";
+    return result;
+  }
+  // Ids are index + 1 in four bytes; 0 is the cleared background.
+  if (n >= std::size_t(0xFFFFFFFFu)) {
+    result.error = std::to_string(n) + " probes: at most 2^32 - 2 (ids in four bytes)";
+    return result;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (objectIndices[i] >= scene.objects.size()) {
+      result.error = "probe " + std::to_string(i) + " names object " +
+                     std::to_string(objectIndices[i]) + ", the scene has " +
+                     std::to_string(scene.objects.size());
+      return result;
+    }
+    const glm::ivec2 p = pixels[i];
+    if (p.x < 0 || p.y < 0 || p.x >= width || p.y >= height) {
+      result.error = "probe " + std::to_string(i) + " targets pixel (" + std::to_string(p.x) +
+                     ", " + std::to_string(p.y) + "), outside the " + std::to_string(width) + "x" +
+                     std::to_string(height) + " buffer";
+      return result;
+    }
+  }
+  DriverSession session(backend, result.trace, result.error, options);
+  if (!session.begin(scene, prepared)) return result;
+
+  // Probes grouped by (object, facing): one draw per group, its lighting state set once.
+  auto groupOf = [&](std::size_t i) {
+    return std::uint64_t(objectIndices[i]) * 2 + (!backFacing.empty() && backFacing[i] ? 1 : 0);
+  };
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return groupOf(a) < groupOf(b); });
+  std::vector<float> positions(3 * n), normals(3 * n);
+  std::vector<std::uint8_t> ids(4 * n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t i = order[j];
+    const bool back = groupOf(i) % 2 == 1;
+    const glm::vec3 normal = back ? -eyeNormals[i] : eyeNormals[i];  // negation is exact
+    for (int c = 0; c < 3; ++c) {
+      positions[3 * j + c] = eyePositions[i][c];
+      normals[3 * j + c] = normal[c];
+    }
+    const std::uint32_t id = std::uint32_t(j) + 1;
+    for (int c = 0; c < 4; ++c) ids[4 * j + c] = std::uint8_t((id >> (8 * c)) & 0xFFu);
+  }
+
+  // Lit pass: the scene's lighting, the depth test off (every probe is drawn), modelview the
+  // identity (eye coordinates are given).
+  Gl& gl = session.gl();
+  const glm::mat4 identity(1.0f);
+  session.viewportAndDither();
+  session.clear(scene.image.background);
+  session.depthTest(false);
+  session.lightModel();
+  session.projection(true);
+  session.lights();
+  session.pointArrays(positions.data(), normals.data(), nullptr, "probe");
+  for (std::size_t first = 0; first < n && session.ok();) {
+    std::size_t last = first;
+    while (last < n && groupOf(order[last]) == groupOf(order[first])) ++last;
+    const std::uint64_t group = groupOf(order[first]);
+    session.objectState(std::size_t(group / 2), group % 2 == 1);
+    session.modelview(identity);
+    gl.drawPoints(GLint(first), GLsizei(last - first));
+    first = last;
+  }
+  session.finish();
+  if (!session.ok()) return result;
+  result.image = image::Image(width, height);
+  backend.readPixels(result.image.pixels.data());
+  result.colors.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* c = result.image.at(pixels[i].x, pixels[i].y);
+    result.colors[i] = {c[0], c[1], c[2], c[3]};
+  }
+
+  // Id pass: unlit, each probe's id as its colour, read back per pixel.
+  session.lighting(false);
+  session.clear(glm::vec4(0.0f));
+  session.pointArrays(positions.data(), normals.data(), ids.data(), "probe");
+  session.modelview(identity);
+  gl.drawPoints(0, GLsizei(n));
+  session.finish();
+  if (!session.ok()) return result;
+  std::vector<std::uint8_t> bytes(std::size_t(width) * std::size_t(height) * 4);
+  if (backend.format() == PixelFormat::RGBA8) {
+    backend.readPixels8(bytes.data());
+  } else {
+    // A float buffer holds b / 255 as GL converted the normalized byte: rounding recovers b
+    // (any conversion error is far below half of 1/255).
+    std::vector<float> rgba(bytes.size());
+    backend.readPixels(rgba.data());
+    for (std::size_t i = 0; i < rgba.size(); ++i)
+      bytes[i] = std::uint8_t(std::lrint(std::clamp(rgba[i], 0.0f, 1.0f) * 255.0f));
+  }
+  result.landedAt.assign(n, glm::ivec2(-1, -1));
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::uint8_t* b = &bytes[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4];
+      const std::uint32_t id = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 |
+                               std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+      if (id == 0 || id > n) continue;
+      result.landedAt[order[id - 1]] = {x, y};
+    }
+  }
+  result.landed.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    result.landed[i] = result.landedAt[i] == pixels[i] ? 1 : 0;
+    result.misses += result.landed[i] ? 0 : 1;
+  }
+  return result;
+}
+
+}  // namespace lightlab::gl

@@ -1,0 +1,175 @@
+#include "gl/window/scene_toml.h"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace lightlab::window {
+namespace {
+
+// The shortest decimal that reads back as `v` (std::to_chars), always with a '.' or an
+// exponent so that TOML reads a float.
+std::string number(float v) {
+  char text[32];
+  auto [end, ec] = std::to_chars(text, text + sizeof text, v);
+  (void)ec;  // 32 characters always hold a float
+  std::string s(text, end);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+template <int N>
+std::string array(const glm::vec<N, float>& v) {
+  std::string s = "[";
+  for (int i = 0; i < N; ++i) s += (i ? ", " : "") + number(v[i]);
+  return s + "]";
+}
+
+std::string quoted(const std::string& text) {
+  std::string s = "\"";
+  for (unsigned char c : text) {
+    if (c == '"' || c == '\\') {
+      s += '\\';
+      s += char(c);
+    } else if (c < 0x20 || c == 0x7f) {
+      char u[8];
+      std::snprintf(u, sizeof u, "\\u%04X", unsigned(c));
+      s += u;
+    } else {
+      s += char(c);
+    }
+  }
+  return s + "\"";
+}
+
+const char* meshName(scene::MeshKind k) {
+  switch (k) {
+    case scene::MeshKind::Sphere:
+      return "sphere";
+    case scene::MeshKind::Torus:
+      return "torus";
+    case scene::MeshKind::Plane:
+      return "plane";
+    case scene::MeshKind::Cube:
+      return "cube";
+    case scene::MeshKind::Cylinder:
+      break;
+  }
+  return "cylinder";
+}
+
+void material(std::ostringstream& out, const char* table, const scene::Material& m) {
+  out << "[" << table << "]\n";
+  out << "ambient = " << array(m.ambient) << "\n";
+  out << "diffuse = " << array(m.diffuse) << "\n";
+  out << "specular = " << array(m.specular) << "\n";
+  out << "emission = " << array(m.emission) << "\n";
+  out << "shininess = " << number(m.shininess) << "\n";
+}
+
+}  // namespace
+
+std::string sceneToToml(const scene::Scene& s, const std::string& header) {
+  std::ostringstream out;
+  if (!header.empty()) {
+    std::istringstream lines(header);
+    for (std::string line; std::getline(lines, line);) out << "# " << line << "\n";
+    out << "\n";
+  }
+  out << "[scene]\n";
+  out << "title = " << quoted(s.info.title) << "\n";
+  out << "notice = " << quoted(s.info.notice) << "\n";
+  out << "lecture = " << quoted(s.info.lecture) << "\n\n";
+
+  out << "[image]\n";
+  out << "width = " << s.image.width << "\nheight = " << s.image.height << "\n";
+  out << "background = " << array(s.image.background) << "\n\n";
+
+  const scene::Camera& c = s.camera;
+  out << "[camera]\n";
+  out << "projection = "
+      << (c.projection == scene::Projection::Ortho ? "\"ortho\"" : "\"perspective\"") << "\n";
+  out << "eye = " << array(c.eye) << "\ncenter = " << array(c.center)
+      << "\nup = " << array(c.up) << "\n";
+  out << "fov_y = " << number(c.fovY) << "\northo = " << array(c.ortho) << "\n";
+  out << "near = " << number(c.zNear) << "\nfar = " << number(c.zFar) << "\n\n";
+
+  out << "[model]\n";
+  out << "ambient = " << array(s.model.ambient) << "\n";
+  out << "local_viewer = " << (s.model.localViewer ? "true" : "false") << "\n";
+  out << "two_side = " << (s.model.twoSide ? "true" : "false") << "\n";
+  out << "color_control = "
+      << (s.model.colorControl == scene::ColorControl::SeparateSpecular ? "\"separate_specular\""
+                                                                         : "\"single\"")
+      << "\n\n";
+
+  out << "[render]\n";
+  const scene::Shade sh = s.render.shade;
+  out << "shade = "
+      << (sh == scene::Shade::Flat     ? "\"flat\""
+          : sh == scene::Shade::Phong ? "\"phong\""
+                                      : "\"smooth\"")
+      << "\n";
+  const scene::NormalMode nm = s.render.normalize;
+  out << "normalize = "
+      << (nm == scene::NormalMode::Rescale     ? "\"rescale\""
+          : nm == scene::NormalMode::Normalize ? "\"normalize\""
+                                               : "\"none\"")
+      << "\n";
+  out << "target = " << (s.render.target == scene::Target::Reference ? "\"reference\"" : "\"gl\"")
+      << "\n";
+
+  for (std::size_t i = 0; i < s.lights.size(); ++i) {
+    const scene::Light& l = s.lights[i];
+    out << "\n[[lights]]   # GL_LIGHT" << i << "\n";
+    out << "position = " << array(l.position) << "\n";
+    out << "space = " << (l.space == scene::LightSpace::World ? "\"world\"" : "\"eye\"") << "\n";
+    out << "ambient = " << array(l.ambient) << "\n";
+    out << "diffuse = " << array(l.diffuse) << "\n";
+    out << "specular = " << array(l.specular) << "\n";
+    out << "spot_direction = " << array(l.spotDirection) << "\n";
+    out << "spot_exponent = " << number(l.spotExponent) << "\n";
+    out << "spot_cutoff = " << number(l.spotCutoff) << "\n";
+    out << "attenuation = " << array(l.attenuation) << "\n";
+  }
+
+  for (const scene::Object& o : s.objects) {
+    const scene::MeshSpec& m = o.mesh;
+    out << "\n[[objects]]\n";
+    out << "mesh = \"" << meshName(m.kind) << "\"\n";
+    switch (m.kind) {
+      case scene::MeshKind::Sphere:
+        out << "slices = " << m.slices << "\nstacks = " << m.stacks << "\n";
+        break;
+      case scene::MeshKind::Cylinder:
+        out << "slices = " << m.slices << "\nstacks = " << m.stacks << "\n";
+        out << "capped = " << (m.capped ? "true" : "false") << "\n";
+        break;
+      case scene::MeshKind::Torus:
+        out << "sides = " << m.sides << "\nrings = " << m.rings << "\n";
+        out << "inner_radius = " << number(m.innerRadius)
+            << "\nouter_radius = " << number(m.outerRadius) << "\n";
+        break;
+      case scene::MeshKind::Plane:
+      case scene::MeshKind::Cube:
+        out << "divisions = " << m.divisions << "\n";
+        break;
+    }
+    out << "translate = " << array(o.translate) << "\n";
+    if (o.rotate) {
+      out << "rotate = [" << number(o.rotate->angle) << ", " << number(o.rotate->axis.x) << ", "
+          << number(o.rotate->axis.y) << ", " << number(o.rotate->axis.z) << "]\n";
+    }
+    out << "scale = " << array(o.scale) << "\n";
+    if (o.lights) {
+      out << "lights = [";
+      for (std::size_t k = 0; k < o.lights->size(); ++k) out << (k ? ", " : "") << (*o.lights)[k];
+      out << "]\n";
+    }
+    material(out, "objects.material", o.front);
+    if (o.back) material(out, "objects.back_material", *o.back);
+  }
+  return out.str();
+}
+
+}  // namespace lightlab::window

@@ -1,0 +1,1445 @@
+#include "gl/window/window_app.h"
+
+#include "compare/compare.h"
+#include "compare/heatmap.h"
+#include "gl/api.h"
+#include "gl/window/listing_diff.h"
+#include "gl/window/material_presets.h"
+#include "gl/window/scene_context.h"
+#include "gl/window/scene_editor.h"
+#include "gl/window/scene_toml.h"
+#include "gl/window/window_gl.h"
+#include "gl/window/workers.h"
+#include "image/atomic_file.h"
+#include "image/image.h"
+#include "reference/lighting.h"
+#include "reference/lighting_setup.h"
+#include "scene/load.h"
+#include "scene/mesh.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl2.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+namespace lightlab::window {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+std::string glfwErrorText() {
+  const char* description = nullptr;
+  const int code = glfwGetError(&description);
+  if (description) return description;
+  return code == GLFW_NO_ERROR ? "unknown GLFW error" : "GLFW error " + std::to_string(code);
+}
+
+std::string format(const char* fmt, double a) {
+  char text[64];
+  std::snprintf(text, sizeof text, fmt, a);
+  return text;
+}
+
+// Events from GLFW (chained before Dear ImGui's own callbacks), read once a frame.
+struct Input {
+  struct Key {
+    int key, mods;
+  };
+  std::vector<Key> keys;
+  std::vector<unsigned> chars;
+  double scroll = 0;
+  int events = 0;  // anything at all: redraw
+};
+
+Input& inputOf(GLFWwindow* w) { return *static_cast<Input*>(glfwGetWindowUserPointer(w)); }
+
+void installCallbacks(GLFWwindow* window) {
+  glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int mods) {
+    Input& in = inputOf(w);
+    ++in.events;
+    if (action == GLFW_PRESS || action == GLFW_REPEAT) in.keys.push_back({key, mods});
+  });
+  glfwSetCharCallback(window, [](GLFWwindow* w, unsigned c) {
+    ++inputOf(w).events;
+    inputOf(w).chars.push_back(c);
+  });
+  glfwSetScrollCallback(window, [](GLFWwindow* w, double, double y) {
+    ++inputOf(w).events;
+    inputOf(w).scroll += y;
+  });
+  glfwSetCursorPosCallback(window, [](GLFWwindow* w, double, double) { ++inputOf(w).events; });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow* w, int, int, int) { ++inputOf(w).events; });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { ++inputOf(w).events; });
+  glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { ++inputOf(w).events; });
+  glfwSetWindowIconifyCallback(window, [](GLFWwindow* w, int) { ++inputOf(w).events; });
+}
+
+// The window's own buffer, read back: row 0 at the top.
+image::Image8 readWindow(const gl::Api& gl, int width, int height) {
+  image::Image8 out(width, height);
+  if (width <= 0 || height <= 0) return out;
+  std::vector<unsigned char> rows(out.pixels.size());
+  gl.glReadBuffer(GL_BACK);
+  gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  gl.glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  const std::size_t row = std::size_t(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::copy_n(rows.data() + std::size_t(height - 1 - y) * row, row,
+                out.pixels.data() + std::size_t(y) * row);
+  for (std::size_t i = 3; i < out.pixels.size(); i += 4) out.pixels[i] = 255;  // opaque PNG
+  return out;
+}
+
+// A texture of the UI's context holding a picture for ImGui::Image.
+class Texture {
+ public:
+  void upload(const gl::WindowApi& w, const image::Image8& picture) {
+    if (picture.width <= 0 || picture.height <= 0) return;
+    if (id_ == 0) w.glGenTextures(1, &id_);
+    w.glBindTexture(GL_TEXTURE_2D, id_);
+    if (width_ != picture.width || height_ != picture.height) {
+      w.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      w.glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);  // pixels stay pixels
+      w.glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, picture.width, picture.height, 0, GL_RGBA,
+                     GL_UNSIGNED_BYTE, picture.pixels.data());
+      width_ = picture.width;
+      height_ = picture.height;
+    } else {
+      w.glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE,
+                        picture.pixels.data());
+    }
+    w.glBindTexture(GL_TEXTURE_2D, 0);
+  }
+  void destroy(const gl::WindowApi& w) {
+    if (id_ != 0) w.glDeleteTextures(1, &id_);
+    id_ = 0;
+    width_ = height_ = 0;
+  }
+  bool ready() const { return id_ != 0; }
+  ImTextureID id() const { return reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(id_)); }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  GLuint id_ = 0;
+  int width_ = 0, height_ = 0;
+};
+
+// Running statistics of frame times.
+struct Series {
+  double sum = 0, max = 0;
+  int count = 0;
+  void add(double v) {
+    sum += v;
+    max = std::max(max, v);
+    ++count;
+  }
+  double mean() const { return count ? sum / count : 0.0; }
+};
+
+const char* meshName(scene::MeshKind k) {
+  switch (k) {
+    case scene::MeshKind::Sphere:
+      return "sphere";
+    case scene::MeshKind::Torus:
+      return "torus";
+    case scene::MeshKind::Plane:
+      return "plane";
+    case scene::MeshKind::Cube:
+      return "cube";
+    case scene::MeshKind::Cylinder:
+      break;
+  }
+  return "cylinder";
+}
+
+std::string exportStem(const scene::Scene& s) {
+  return (s.name.empty() ? std::string("scene") : s.name) + "-edited";
+}
+
+constexpr const char* kKeyList[][2] = {
+    {"? or F1", "this list"},
+    {"1 2 3 4", "view: GL, reference, side by side, diff heatmap"},
+    {"drag", "orbit the camera (left button on the picture)"},
+    {"wheel", "zoom"},
+    {"R", "reset the camera"},
+    {"W", "all lights fixed to the world / to the eye"},
+    {"Ctrl+Z", "undo"},
+    {"Ctrl+Y, Ctrl+Shift+Z", "redo"},
+    {"S or F12", "screenshot of the window (PNG, current directory)"},
+    {"C", "copy the GL calls to the clipboard"},
+    {"E", "export the scene (TOML) and the calls (C program, as lightlab trace)"},
+    {"H", "hide / show the panels"},
+    {"Esc", "quit"},
+};
+
+// ---------------------------------------------------------------------------------------------
+
+class Session {
+ public:
+  Session(const WindowOptions& options, GLFWwindow* window, WindowResult& result)
+      : options_(options), window_(window), result_(result), editor_(options.scene) {
+    view_ = options.view;
+    if (!options.watchPath.empty()) {
+      std::error_code ec;
+      watchedTime_ = std::filesystem::last_write_time(options.watchPath, ec);
+    }
+  }
+
+  bool scripted() const { return options_.frames > 0; }
+  void fail(WindowStatus status, const std::string& error) {
+    if (result_.status == WindowStatus::Ok) {
+      result_.status = status;
+      result_.error = error;
+    }
+  }
+  void noteGlError(const std::string& error) {
+    if (error.empty()) return;
+    if (result_.report.glErrors.size() < 32) result_.report.glErrors.push_back(error);
+    fail(WindowStatus::GlError, error);
+  }
+  void message(const std::string& text) {
+    status_ = text;
+    result_.messages.push_back(text);
+  }
+
+  // Scene reload when the file changes (checked twice a second).
+  void watchFile() {
+    if (options_.watchPath.empty()) return;
+    const auto now = Clock::now();
+    if (msBetween(lastWatch_, now) < 500) return;
+    lastWatch_ = now;
+    std::error_code ec;
+    const auto time = std::filesystem::last_write_time(options_.watchPath, ec);
+    if (ec || time == watchedTime_) return;
+    watchedTime_ = time;
+    scene::LoadResult loaded = scene::loadScene(options_.watchPath);
+    if (!loaded.ok()) {
+      reloadError_ = loaded.diagnostics.empty() ? "cannot load" : loaded.diagnostics[0].format();
+      message("reload failed: " + reloadError_);
+      return;
+    }
+    reloadError_.clear();
+    scene::Scene s = *loaded.scene;
+    s.image = editor_.state().scene.image;  // the window keeps its render size
+    editor_.replaceScene(s);
+    message("reloaded " + options_.watchPath);
+  }
+
+  // Keys that act on the editor or the session, shared by both modes.
+  void handleKeys(Input& in, bool keyboardTaken) {
+    for (const Input::Key& k : in.keys) {
+      if (keyboardTaken) break;
+      const bool control = (k.mods & GLFW_MOD_CONTROL) != 0;
+      const bool shift = (k.mods & GLFW_MOD_SHIFT) != 0;
+      switch (k.key) {
+        case GLFW_KEY_Z:
+          if (control) shift ? editor_.redo() : editor_.undo();
+          break;
+        case GLFW_KEY_Y:
+          if (control) editor_.redo();
+          break;
+        case GLFW_KEY_R:
+          if (!control) editor_.resetCamera();
+          break;
+        case GLFW_KEY_W:
+          if (!control) toggleAllLightSpaces();
+          break;
+        case GLFW_KEY_S:
+        case GLFW_KEY_F12:
+          if (!control) screenshotRequested_ = true;
+          break;
+        case GLFW_KEY_C:
+          if (!control) copyRequested_ = true;
+          break;
+        case GLFW_KEY_E:
+          if (!control) exportAll();
+          break;
+        case GLFW_KEY_H:
+          if (!control) panels_ = !panels_;
+          break;
+        case GLFW_KEY_F1:
+          showKeys_ = !showKeys_;
+          break;
+        case GLFW_KEY_1:
+        case GLFW_KEY_2:
+        case GLFW_KEY_3:
+        case GLFW_KEY_4:
+          if (!shift) view_ = ViewMode(k.key - GLFW_KEY_1);
+          break;
+        case GLFW_KEY_ESCAPE:
+          glfwSetWindowShouldClose(window_, GLFW_TRUE);
+          break;
+        default:
+          break;
+      }
+    }
+    for (unsigned c : in.chars)
+      if (!keyboardTaken && c == '?') showKeys_ = !showKeys_;
+    in.keys.clear();
+    in.chars.clear();
+  }
+
+  void toggleAllLightSpaces() {
+    const auto& s = editor_.state();
+    bool anyEye = false;
+    for (int i = 0; i < scene::kMaxLights; ++i)
+      anyEye = anyEye || (s.lightOn[i] && s.lights[i].space == scene::LightSpace::Eye);
+    const scene::LightSpace to = anyEye ? scene::LightSpace::World : scene::LightSpace::Eye;
+    for (int i = 0; i < scene::kMaxLights; ++i) editor_.setLightSpace(i, to);
+    editor_.endGesture();
+    message(std::string("lights fixed to the ") + (anyEye ? "world" : "eye"));
+  }
+
+  void exportAll() {
+    const std::string stem = exportStem(editor_.scene());
+    const std::string header =
+        "Exported by lightlab window from " +
+        (editor_.scene().sourcePath.empty() ? editor_.scene().name : editor_.scene().sourcePath) +
+        "\nLoad it with: lightlab window " + stem + ".toml";
+    std::string written;
+    if (std::string e = image::writeFileAtomic(stem + ".toml", sceneToToml(editor_.scene(), header));
+        !e.empty()) {
+      message("export failed: " + e);
+      fail(WindowStatus::WriteFailed, e);
+      return;
+    }
+    written = stem + ".toml";
+    if (lastTrace_) {
+      const std::string program = lastTrace_->toCProgram("lightlab window: " + stem);
+      if (std::string e = image::writeFileAtomic(stem + ".c", program); !e.empty()) {
+        message("export failed: " + e);
+        fail(WindowStatus::WriteFailed, e);
+        return;
+      }
+      written += " and " + stem + ".c (cc " + stem + ".c -lOSMesa -lm)";
+    }
+    message("wrote " + written);
+  }
+
+  std::string nextScreenshotPath() {
+    const std::string stem = "lightlab-" + (editor_.scene().name.empty() ? std::string("scene")
+                                                                          : editor_.scene().name);
+    for (int i = 1; i < 10000; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "-%03d.png", i);
+      if (!std::filesystem::exists(stem + name)) return stem + name;
+    }
+    return stem + ".png";
+  }
+
+  bool writeScreenshot(const image::Image8& picture, const std::string& path) {
+    image::Metadata meta;
+    meta.attributes.push_back({"lightlab:renderer", result_.report.renderer});
+    meta.attributes.push_back({"lightlab:scene", editor_.scene().name});
+    if (std::string e = image::writePng(path, picture, meta); !e.empty()) {
+      message("screenshot failed: " + e);
+      fail(WindowStatus::WriteFailed, e);
+      return false;
+    }
+    message("screenshot " + path);
+    return true;
+  }
+
+  // The scripted drag: light 0 goes round the view axis, 3° a frame, as its position widget
+  // would move it (one undo step, like one drag).
+  void scriptedDrag(int frame) {
+    const scene::Light& l = editor_.state().lights[0];
+    const float angle = glm::radians(3.0f * float(frame));
+    const float r = std::max(glm::length(glm::vec2(l.position)), 1.0f);
+    editor_.setLightPosition(0, glm::vec4(r * std::cos(angle), r * std::sin(angle), l.position.z,
+                                          l.position.w));
+  }
+
+  // Resizes and iconifies along the frames (tests: the window survives both).
+  void exercise(int frame) {
+    switch (frame) {
+      case 2:
+        glfwSetWindowSize(window_, 640, 400);
+        break;
+      case 4:
+        glfwSetWindowSize(window_, 1, 1);
+        break;
+      case 6:
+        glfwIconifyWindow(window_);
+        break;
+      case 8:
+        if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED)) result_.report.iconifyTookEffect = true;
+        glfwRestoreWindow(window_);
+        break;
+      case 10:
+        glfwSetWindowSize(window_, options_.width, options_.height);
+        break;
+      default:
+        return;
+    }
+    // The X server answers asynchronously: let the configure events arrive.
+    for (int i = 0; i < 5; ++i) glfwWaitEventsTimeout(0.02);
+  }
+
+ protected:
+  const WindowOptions& options_;
+  GLFWwindow* window_;
+  WindowResult& result_;
+  SceneEditor editor_;
+  ViewMode view_ = ViewMode::Gl;
+  std::string status_, reloadError_;
+  std::filesystem::file_time_type watchedTime_{};
+  Clock::time_point lastWatch_ = Clock::now();
+  bool screenshotRequested_ = false, copyRequested_ = false, showKeys_ = false, panels_ = true;
+  std::optional<gl::CallTrace> lastTrace_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// --no-ui: the scene alone, drawn by the Driver straight into the window's own buffer — the
+// buffer OSMesa's pixels are compared with.
+
+class SceneOnlySession : public Session {
+ public:
+  using Session::Session;
+
+  void run() {
+    std::string error;
+    std::unique_ptr<gl::SceneContext> context = gl::SceneContext::create(window_, error);
+    if (!context) return fail(WindowStatus::NoDisplay, "the window's GL context: " + error);
+    result_.report.renderer = context->info().renderer;
+    result_.report.version = context->info().version;
+    if (auto refusals = scene::glRefusals(editor_.scene()); !refusals.empty())
+      return fail(WindowStatus::BadInput, "GL refuses the scene: " + refusals.front());
+    Input& in = inputOf(window_);
+    std::uint64_t preparedRevision = 0;
+    std::optional<scene::PreparedScene> prepared;
+    Series frames, draws;
+    std::uint64_t shownRevision = 0;
+    double lastX = 0, lastY = 0;
+    bool dragging = false;
+    for (int frame = 0; !glfwWindowShouldClose(window_); ++frame) {
+      if (scripted() && frame >= options_.frames) break;
+      if (scripted())
+        glfwPollEvents();
+      else if (in.events == 0 && shownRevision == editor_.revision())
+        glfwWaitEventsTimeout(0.5);
+      const auto start = Clock::now();
+      in.events = 0;
+      handleKeys(in, false);
+      // Mouse: orbit by drag, zoom by wheel (no widgets here).
+      double x = 0, y = 0;
+      glfwGetCursorPos(window_, &x, &y);
+      const bool down = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+      if (down && dragging) editor_.orbit(float(x - lastX) * 0.5f, float(y - lastY) * 0.5f);
+      dragging = down;
+      lastX = x;
+      lastY = y;
+      if (in.scroll != 0) editor_.zoom(std::pow(1.1f, float(in.scroll)));
+      in.scroll = 0;
+      watchFile();
+      if (options_.drag) scriptedDrag(frame);
+
+      int width = 0, height = 0;
+      glfwGetFramebufferSize(window_, &width, &height);
+      if (width == 0 || height == 0) continue;  // iconified
+      const bool last = scripted() && frame + 1 == options_.frames;
+      const bool redraw = scripted() || shownRevision != editor_.revision() || last;
+      if (!redraw && !screenshotRequested_) continue;
+      if (preparedRevision != editor_.revision()) {
+        prepared = scene::prepare(editor_.scene());
+        preparedRevision = editor_.revision();
+      }
+      gl::FrameRequest request;
+      request.target = gl::FrameTarget::DefaultFramebuffer;
+      request.format = gl::PixelFormat::RGBA8;
+      request.readBack = last || screenshotRequested_;
+      gl::Frame f = context->render(editor_.scene(), *prepared, request);
+      if (!f.error.empty()) {
+        fail(WindowStatus::BadInput, f.error);
+        break;
+      }
+      noteGlError(f.drawn.error);
+      draws.add(f.drawMs);
+      lastTrace_ = f.drawn.trace;
+      shownRevision = editor_.revision();
+      if (request.readBack) {
+        const std::string path = last && !options_.screenshot.empty() ? options_.screenshot
+                                 : screenshotRequested_               ? nextScreenshotPath()
+                                                                      : std::string();
+        if (!path.empty()) writeScreenshot(f.color8, path);
+        screenshotRequested_ = false;
+      }
+      noteGlError(context->takeError());
+      glfwSwapBuffers(window_);
+      const double ms = msBetween(start, Clock::now());
+      frames.add(ms);
+      result_.report.frames = frame + 1;
+      log(frame, ms, f.drawMs);
+    }
+    result_.report.frameMeanMs = frames.mean();
+    result_.report.frameMaxMs = frames.max;
+    result_.report.glRenders = draws.count;
+    result_.report.glMeanMs = draws.mean();
+    result_.report.glMaxMs = draws.max;
+    glfwGetFramebufferSize(window_, &result_.report.width, &result_.report.height);
+  }
+
+ private:
+  void log(int frame, double ms, double drawMs) {
+    if (options_.timingLog.empty()) return;
+    if (!logFile_.is_open()) {
+      logFile_.open(options_.timingLog);
+      logFile_ << "frame,frame_ms,gl_draw_ms\n";
+    }
+    logFile_ << frame << "," << ms << "," << drawMs << "\n";
+  }
+  std::ofstream logFile_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The window with the UI.
+
+class UiSession : public Session {
+ public:
+  UiSession(const WindowOptions& options, GLFWwindow* window, GLFWwindow* sceneWindow,
+            WindowResult& result)
+      : Session(options, window, result), sceneWindow_(sceneWindow) {}
+
+  void run();
+
+ private:
+  // Results from the workers.
+  void submitJobs();
+  void takeResults();
+  void updateDiff();
+  // Panels.
+  void drawFrame(int width, int height);
+  void controlsPanel(float x, float y, float w, float h);
+  void lightPanel(int i);
+  void objectPanel();
+  void materialEditor(Face face);
+  void viewPanel(float x, float y, float w, float h);
+  void pictures(ImVec2 origin, ImVec2 size);
+  void picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id);
+  void hoverTooltip(int px, int py);
+  void listingPanel(float x, float y, float w, float h);
+  void keysWindow();
+
+  GLFWwindow* sceneWindow_;
+  gl::Api uiGl_;
+  gl::WindowApi uiWindowGl_;
+  std::unique_ptr<gl::SceneContext> sceneContext_;
+  std::unique_ptr<LatestWorker<GlJob, GlResult>> glWorker_;
+  std::unique_ptr<LatestWorker<ReferenceJob, ReferenceResult>> referenceWorker_;
+  std::uint64_t glSubmitted_ = 0, referenceSubmitted_ = 0;
+  std::optional<GlResult> gl_;
+  std::optional<ReferenceResult> reference_;
+  Texture glTexture_, referenceTexture_, diffTexture_;
+  std::uint64_t diffRevision_ = 0;
+  bool diffValid_ = false;
+  double maxInterior_ = 0, maxAll_ = 0;
+  int worstX_ = -1, worstY_ = -1;
+  int heatScale_ = 0;  // index into kHeatScales
+  std::vector<std::string> listing_;
+  std::vector<bool> changed_;
+  std::size_t changedCount_ = 0;
+  bool scrollToChange_ = false;
+  std::string listingCause_;
+  int object_ = 0;
+  bool allObjects_ = false;
+  Series glTimes_, referenceTimes_;
+  double uiMs_ = 0;
+};
+
+struct HeatScale {
+  const char* name;
+  double value;  // 0: the current maximum
+};
+constexpr HeatScale kHeatScales[] = {
+    {"auto: the interior maximum", 0},  {"1e-6", 1e-6}, {"1e-5", 1e-5},
+    {"1e-4", 1e-4}, {"1/255 (one 8-bit level)", 1.0 / 255.0}, {"0.1", 0.1}};
+
+void UiSession::run() {
+  // The scene's own GL context, on the GL worker thread (the UI never waits for a draw).
+  std::string error;
+  glfwMakeContextCurrent(sceneWindow_);
+  sceneContext_ = gl::SceneContext::create(sceneWindow_, error);
+  glfwMakeContextCurrent(nullptr);
+  if (!sceneContext_) return fail(WindowStatus::NoDisplay, "the scene's GL context: " + error);
+  result_.report.renderer = sceneContext_->info().renderer;
+  result_.report.version = sceneContext_->info().version;
+
+  glfwMakeContextCurrent(window_);
+  const gl::ProcLoader load = [](const char* name) {
+    return reinterpret_cast<gl::Proc>(glfwGetProcAddress(name));
+  };
+  if (std::string e = gl::loadApi(uiGl_, load, false); !e.empty())
+    return fail(WindowStatus::NoDisplay, e);
+  if (std::string e = gl::loadWindowApi(uiWindowGl_, load); !e.empty())
+    return fail(WindowStatus::NoDisplay, e);
+
+  gl::SceneContext* context = sceneContext_.get();
+  glWorker_ = std::make_unique<LatestWorker<GlJob, GlResult>>(
+      [context](const GlJob& job) { return renderGlJob(*context, job); },
+      [] { glfwPostEmptyEvent(); }, [context] { context->makeCurrent(); },
+      [] { glfwMakeContextCurrent(nullptr); });
+  referenceWorker_ = std::make_unique<LatestWorker<ReferenceJob, ReferenceResult>>(
+      [](const ReferenceJob& job) { return renderReferenceJob(job); },
+      [] { glfwPostEmptyEvent(); });
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // no imgui.ini left in the user's directory
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().WindowRounding = 0.0f;
+  ImGui_ImplGlfw_InitForOpenGL(window_, true);
+  ImGui_ImplOpenGL2_Init();
+
+  Input& in = inputOf(window_);
+  Series frames, idle, busy;
+  int settle = 3;  // frames to draw after an event (ImGui settles hover and layout)
+  std::ofstream log;
+  if (!options_.timingLog.empty()) {
+    log.open(options_.timingLog);
+    log << "frame,frame_ms,idle,gl_ms,reference_ms,revision\n";
+  }
+  for (int frame = 0; !glfwWindowShouldClose(window_); ++frame) {
+    if (scripted() && frame >= options_.frames) break;
+    if (scripted()) {
+      glfwPollEvents();
+    } else if (settle <= 0 && in.events == 0) {
+      glfwWaitEventsTimeout(0.5);  // idle: nothing is drawn until something happens
+    } else {
+      glfwPollEvents();
+    }
+    if (in.events > 0) settle = 3;
+    in.events = 0;
+    const auto start = Clock::now();
+    if (options_.exercise) exercise(frame);
+    if (options_.drag) scriptedDrag(frame);
+    watchFile();
+
+    const std::uint64_t before = editor_.revision();
+    submitJobs();
+    // A scripted run's last frames show the state the script left, whatever it cost.
+    double waited = 0;
+    if (scripted() && frame + 2 >= options_.frames) {
+      const auto w = Clock::now();
+      glWorker_->waitIdle();
+      referenceWorker_->waitIdle();
+      waited = msBetween(w, Clock::now());
+    }
+    const bool hadGl = gl_.has_value(), hadRef = reference_.has_value();
+    const std::uint64_t glBefore = hadGl ? gl_->revision : 0;
+    const std::uint64_t refBefore = hadRef ? reference_->revision : 0;
+    takeResults();
+    const bool newGl = gl_ && gl_->revision != glBefore;
+    const bool newRef = reference_ && reference_->revision != refBefore;
+    if (newGl || newRef) settle = 3;
+
+    int width = 0, height = 0;
+    glfwGetFramebufferSize(window_, &width, &height);
+    if (width <= 0 || height <= 0) {  // iconified: nothing to draw
+      --settle;
+      continue;
+    }
+    if (!scripted() && settle <= 0) continue;
+    --settle;
+    drawFrame(width, height);
+    if (editor_.revision() != before) settle = 3;
+    const bool last = scripted() && frame + 1 == options_.frames;
+    if (screenshotRequested_ || (last && !options_.screenshot.empty())) {
+      const std::string path =
+          last && !options_.screenshot.empty() ? options_.screenshot : nextScreenshotPath();
+      writeScreenshot(readWindow(uiGl_, width, height), path);
+      screenshotRequested_ = false;
+    }
+    for (GLenum e = uiGl_.glGetError(); e != GL_NO_ERROR; e = uiGl_.glGetError())
+      noteGlError("UI context: " + gl::enumName(e));
+    glfwSwapBuffers(window_);
+    const double ms = msBetween(start, Clock::now()) - waited;
+    uiMs_ = ms;
+    frames.add(ms);
+    const bool wasIdle = editor_.revision() == before && !newGl && !newRef;
+    (wasIdle ? idle : busy).add(ms);
+    result_.report.frames = frame + 1;
+    if (log.is_open()) {
+      log << frame << "," << ms << "," << (wasIdle ? 1 : 0) << ","
+          << (newGl ? gl_->totalMs : 0.0) << "," << (newRef ? reference_->totalMs : 0.0) << ","
+          << editor_.revision() << "\n";
+    }
+  }
+  glfwGetFramebufferSize(window_, &result_.report.width, &result_.report.height);
+  WindowReport& r = result_.report;
+  r.frameMeanMs = frames.mean();
+  r.frameMaxMs = frames.max;
+  r.idleMeanMs = idle.mean();
+  r.idleMaxMs = idle.max;
+  r.busyMeanMs = busy.mean();
+  r.busyMaxMs = busy.max;
+  r.glRenders = glTimes_.count;
+  r.glMeanMs = glTimes_.mean();
+  r.glMaxMs = glTimes_.max;
+  r.referenceRenders = referenceTimes_.count;
+  r.referenceMeanMs = referenceTimes_.mean();
+  r.referenceMaxMs = referenceTimes_.max;
+
+  glWorker_.reset();  // joins; the worker releases the scene context
+  referenceWorker_.reset();
+  glTexture_.destroy(uiWindowGl_);
+  referenceTexture_.destroy(uiWindowGl_);
+  diffTexture_.destroy(uiWindowGl_);
+  ImGui_ImplOpenGL2_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  if (sceneContext_ && sceneContext_->makeCurrent()) sceneContext_.reset();
+  glfwMakeContextCurrent(window_);
+}
+
+void UiSession::submitJobs() {
+  const std::uint64_t revision = editor_.revision();
+  if (glSubmitted_ != revision) {
+    GlJob job;
+    job.revision = revision;
+    job.scene = editor_.scene();
+    job.request.target = gl::FrameTarget::Framebuffer;
+    job.request.format = gl::PixelFormat::RGBA32F;
+    glWorker_->submit(std::move(job));
+    glSubmitted_ = revision;
+  }
+  if (referenceSubmitted_ != revision) {
+    ReferenceJob job;
+    job.revision = revision;
+    job.scene = editor_.scene();
+    // Rasterized in the orientation of the GL side's buffer (a framebuffer object: y-up).
+    job.options.yDown = gl::SceneContext::yDown(gl::FrameTarget::Framebuffer);
+    job.options.keepSurface = true;  // the hover shows the terms at the pixel's surface point
+    referenceWorker_->submit(std::move(job));
+    referenceSubmitted_ = revision;
+  }
+}
+
+void UiSession::takeResults() {
+  if (std::optional<GlResult> r = glWorker_->take()) {
+    gl_ = std::move(*r);
+    glTimes_.add(gl_->totalMs);
+    if (!gl_->frame.error.empty()) noteGlError("scene context: " + gl_->frame.error);
+    noteGlError(gl_->frame.drawn.error);
+    if (gl_->frame.ok() && gl_->refusals.empty()) {
+      glTexture_.upload(uiWindowGl_, image::quantize(gl_->frame.color));
+      lastTrace_ = gl_->frame.drawn.trace;
+      std::vector<std::string> lines = splitLines(gl_->frame.drawn.trace.listing());
+      changed_ = changedLines(listing_, lines);
+      if (listing_.empty()) std::fill(changed_.begin(), changed_.end(), false);
+      changedCount_ = std::size_t(std::count(changed_.begin(), changed_.end(), true));
+      listing_ = std::move(lines);
+      scrollToChange_ = changedCount_ > 0;
+      listingCause_ = editor_.lastChange();
+    }
+  }
+  if (std::optional<ReferenceResult> r = referenceWorker_->take()) {
+    reference_ = std::move(*r);
+    referenceTimes_.add(reference_->totalMs);
+    if (reference_->output && reference_->output->error.empty())
+      referenceTexture_.upload(uiWindowGl_, image::quantize(reference_->output->color));
+  }
+  updateDiff();
+}
+
+void UiSession::updateDiff() {
+  if (!gl_ || !reference_ || gl_->revision != reference_->revision || !reference_->output) {
+    diffValid_ = false;
+    return;
+  }
+  const std::uint64_t revision = gl_->revision * 16 + std::uint64_t(heatScale_);
+  if (diffValid_ && diffRevision_ == revision) return;
+  const image::Image& g = gl_->frame.color;
+  const reference::RenderOutput<float>& out = *reference_->output;
+  const image::Image& r = out.color;
+  if (g.width != r.width || g.height != r.height || g.empty()) {
+    diffValid_ = false;
+    return;
+  }
+  // Coverage from the reference on both sides: interior pixels are those more than a pixel
+  // from a silhouette, where rasterization cannot decide the difference.
+  compare::Coverage coverage;
+  coverage.width = g.width;
+  coverage.height = g.height;
+  coverage.reference.resize(out.object.size());
+  for (std::size_t i = 0; i < out.object.size(); ++i)
+    coverage.reference[i] = out.object[i] != reference::kNoObject ? 1 : 0;
+  coverage.gl = coverage.reference;
+  const std::vector<compare::PixelClass> classes = compare::classify(coverage);
+  maxInterior_ = maxAll_ = 0;
+  worstX_ = worstY_ = -1;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const float* a = g.at(x, y);
+      const float* b = r.at(x, y);
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d = std::max(d, double(std::fabs(a[c] - b[c])));
+      maxAll_ = std::max(maxAll_, d);
+      if (classes[std::size_t(y) * std::size_t(g.width) + std::size_t(x)] ==
+              compare::PixelClass::Interior &&
+          d > maxInterior_) {
+        maxInterior_ = d;
+        worstX_ = x;
+        worstY_ = y;
+      }
+    }
+  }
+  const double scale =
+      kHeatScales[heatScale_].value > 0 ? kHeatScales[heatScale_].value : std::max(maxInterior_, 1e-9);
+  diffTexture_.upload(uiWindowGl_, compare::heatmap(g, r, classes, scale));
+  diffRevision_ = revision;
+  diffValid_ = true;
+}
+
+void UiSession::drawFrame(int width, int height) {
+  ImGui_ImplOpenGL2_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  ImGuiIO& io = ImGui::GetIO();
+  handleKeys(inputOf(window_), io.WantCaptureKeyboard || io.WantTextInput);
+
+  const float w = io.DisplaySize.x, h = io.DisplaySize.y;
+  if (panels_) {
+    const float left = std::min(360.0f, w * 0.3f), right = std::min(430.0f, w * 0.33f);
+    controlsPanel(0, 0, left, h);
+    viewPanel(left, 0, w - left - right, h);
+    listingPanel(w - right, 0, right, h);
+  } else {
+    viewPanel(0, 0, w, h);
+  }
+  if (showKeys_) keysWindow();
+  if (copyRequested_) {
+    std::string text;
+    for (const std::string& line : listing_) text += line + "\n";
+    ImGui::SetClipboardText(text.c_str());
+    message("copied " + std::to_string(listing_.size()) + " GL calls to the clipboard");
+    copyRequested_ = false;
+  }
+  if (!ImGui::IsAnyItemActive()) editor_.endGesture();
+  ImGui::Render();
+  uiGl_.glViewport(0, 0, width, height);
+  uiGl_.glClearColor(0.12f, 0.12f, 0.13f, 1.0f);
+  uiGl_.glClear(GL_COLOR_BUFFER_BIT);
+  ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
+}
+
+constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                         ImGuiWindowFlags_NoCollapse |
+                                         ImGuiWindowFlags_NoBringToFrontOnFocus;
+constexpr ImGuiSliderFlags kClamp = ImGuiSliderFlags_AlwaysClamp;
+constexpr ImGuiColorEditFlags kColorFlags = ImGuiColorEditFlags_Float;
+
+void UiSession::controlsPanel(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::Begin("Scene", nullptr, kPanelFlags);
+  const scene::Scene& s = editor_.scene();
+  ImGui::TextWrapped("%s", s.info.title.empty() ? s.name.c_str() : s.info.title.c_str());
+  if (!s.info.notice.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.75f, 0.8f, 0.9f, 1.0f));
+    ImGui::TextWrapped("%s", s.info.notice.c_str());
+    ImGui::PopStyleColor();
+  }
+  ImGui::BeginDisabled(!editor_.canUndo());
+  if (ImGui::Button("Undo")) editor_.undo();
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!editor_.canRedo());
+  if (ImGui::Button("Redo")) editor_.redo();
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Reset camera")) editor_.resetCamera();
+  ImGui::SameLine();
+  if (ImGui::Button("Keys (?)")) showKeys_ = !showKeys_;
+  if (!reloadError_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+    ImGui::TextWrapped("%s", reloadError_.c_str());
+    ImGui::PopStyleColor();
+  }
+
+  if (ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::BeginTabBar("lights")) {
+      for (int i = 0; i < scene::kMaxLights; ++i) {
+        char label[24];
+        std::snprintf(label, sizeof label, "%s%d###light%d", editor_.state().lightOn[i] ? "*" : "",
+                      i, i);
+        if (ImGui::BeginTabItem(label)) {
+          lightPanel(i);
+          ImGui::EndTabItem();
+        }
+      }
+      ImGui::EndTabBar();
+    }
+  }
+  if (ImGui::CollapsingHeader("Objects and materials", ImGuiTreeNodeFlags_DefaultOpen))
+    objectPanel();
+  if (ImGui::CollapsingHeader("Light model", ImGuiTreeNodeFlags_DefaultOpen)) {
+    glm::vec4 a = s.model.ambient;
+    if (ImGui::ColorEdit4("global ambient", &a.x, kColorFlags)) editor_.setModelAmbient(a);
+    bool local = s.model.localViewer, two = s.model.twoSide;
+    if (ImGui::Checkbox("local viewer", &local)) editor_.setLocalViewer(local);
+    ImGui::SameLine();
+    if (ImGui::Checkbox("two-sided", &two)) editor_.setTwoSide(two);
+    const bool separate = s.model.colorControl == scene::ColorControl::SeparateSpecular;
+    if (ImGui::RadioButton("single colour", !separate))
+      editor_.setColorControl(scene::ColorControl::Single);
+    ImGui::SameLine();
+    if (ImGui::RadioButton("separate specular", separate))
+      editor_.setColorControl(scene::ColorControl::SeparateSpecular);
+  }
+  if (ImGui::CollapsingHeader("Shading", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const scene::Shade shade = s.render.shade;
+    if (ImGui::RadioButton("flat", shade == scene::Shade::Flat)) editor_.setShade(scene::Shade::Flat);
+    ImGui::SameLine();
+    if (ImGui::RadioButton("smooth (Gouraud)", shade == scene::Shade::Smooth))
+      editor_.setShade(scene::Shade::Smooth);
+    ImGui::SameLine();
+    if (ImGui::RadioButton("phong", shade == scene::Shade::Phong))
+      editor_.setShade(scene::Shade::Phong);
+    if (shade == scene::Shade::Phong)
+      ImGui::TextWrapped(
+          "GL has no Phong shading: its triangles are drawn smooth; the reference shades per "
+          "pixel (lightlab compare uses GL probe points for it).");
+    const scene::NormalMode n = s.render.normalize;
+    ImGui::TextUnformatted("normals:");
+    ImGui::SameLine();
+    if (ImGui::RadioButton("as given", n == scene::NormalMode::None))
+      editor_.setNormalize(scene::NormalMode::None);
+    ImGui::SameLine();
+    if (ImGui::RadioButton("rescale", n == scene::NormalMode::Rescale))
+      editor_.setNormalize(scene::NormalMode::Rescale);
+    ImGui::SameLine();
+    if (ImGui::RadioButton("normalize", n == scene::NormalMode::Normalize))
+      editor_.setNormalize(scene::NormalMode::Normalize);
+  }
+  if (ImGui::CollapsingHeader("Camera")) {
+    const scene::Camera& c = s.camera;
+    ImGui::Text("eye (%.2f, %.2f, %.2f)", c.eye.x, c.eye.y, c.eye.z);
+    ImGui::Text("center (%.2f, %.2f, %.2f)", c.center.x, c.center.y, c.center.z);
+    ImGui::TextWrapped("Drag the picture to orbit, wheel to zoom, R to reset.");
+  }
+  ImGui::End();
+}
+
+void UiSession::lightPanel(int i) {
+  const EditableState& st = editor_.state();
+  const scene::Light& l = st.lights[i];
+  bool on = st.lightOn[i];
+  char label[32];
+  std::snprintf(label, sizeof label, "GL_LIGHT%d enabled", i);
+  if (ImGui::Checkbox(label, &on)) editor_.setLightOn(i, on);
+  ImGui::BeginDisabled(!on);
+  const bool directional = l.position.w == 0.0f;
+  if (ImGui::RadioButton("directional (w = 0)", directional)) editor_.setDirectional(i, true);
+  ImGui::SameLine();
+  if (ImGui::RadioButton("positional (w = 1)", !directional)) editor_.setDirectional(i, false);
+  const bool world = l.space == scene::LightSpace::World;
+  if (ImGui::RadioButton("fixed to the eye", !world))
+    editor_.setLightSpace(i, scene::LightSpace::Eye);
+  ImGui::SameLine();
+  if (ImGui::RadioButton("fixed to the world", world))
+    editor_.setLightSpace(i, scene::LightSpace::World);
+  glm::vec4 p = l.position;
+  if (ImGui::DragFloat4(directional ? "direction (x y z w)" : "position (x y z w)", &p.x, 0.02f,
+                        -1000.0f, 1000.0f, "%.2f", kClamp))
+    editor_.setLightPosition(i, p);
+  glm::vec4 c = l.ambient;
+  if (ImGui::ColorEdit4("ambient", &c.x, kColorFlags))
+    editor_.setLightColor(i, LightColor::Ambient, c);
+  c = l.diffuse;
+  if (ImGui::ColorEdit4("diffuse", &c.x, kColorFlags))
+    editor_.setLightColor(i, LightColor::Diffuse, c);
+  c = l.specular;
+  if (ImGui::ColorEdit4("specular", &c.x, kColorFlags))
+    editor_.setLightColor(i, LightColor::Specular, c);
+  // The cutoff: [0, 90] or 180; the slider's last step is 180, "no spot" (§2.14.1).
+  const bool spot = l.isSpot();
+  float cutoff = spot ? l.spotCutoff : 91.0f;
+  if (ImGui::SliderFloat("spot cutoff", &cutoff, 0.0f, 91.0f, spot ? "%.1f deg" : "180 = no spot",
+                         kClamp))
+    editor_.setSpotCutoff(i, cutoff > kMaxSpotCutoff ? kNoSpot : cutoff);
+  ImGui::BeginDisabled(!spot);
+  float exponent = l.spotExponent;
+  if (ImGui::SliderFloat("spot exponent", &exponent, 0.0f, kMaxSpotExponent, "%.1f", kClamp))
+    editor_.setSpotExponent(i, exponent);
+  glm::vec3 d = l.spotDirection;
+  if (ImGui::DragFloat3("spot direction", &d.x, 0.01f, -100.0f, 100.0f, "%.2f", kClamp))
+    editor_.setSpotDirection(i, d);
+  ImGui::EndDisabled();
+  ImGui::BeginDisabled(directional);
+  glm::vec3 k = l.attenuation;
+  if (ImGui::DragFloat3("attenuation k0 k1 k2", &k.x, 0.005f, 0.0f, 100.0f, "%.3f", kClamp))
+    editor_.setAttenuation(i, k);
+  ImGui::EndDisabled();
+  if (directional) ImGui::TextDisabled("a directional light is not attenuated");
+  ImGui::EndDisabled();
+}
+
+void UiSession::objectPanel() {
+  const scene::Scene& s = editor_.scene();
+  if (s.objects.empty()) {
+    ImGui::TextDisabled("no objects");
+    return;
+  }
+  object_ = std::clamp(object_, 0, int(s.objects.size()) - 1);
+  auto name = [&](int k) {
+    const scene::Object& o = s.objects[std::size_t(k)];
+    char text[96];
+    const MaterialPreset* p = findPreset(o.front);
+    std::snprintf(text, sizeof text, "%d: %s at (%.1f, %.1f, %.1f)%s%s", k, meshName(o.mesh.kind),
+                  o.translate.x, o.translate.y, o.translate.z, p ? " " : "", p ? p->name : "");
+    return std::string(text);
+  };
+  if (ImGui::BeginCombo("object", name(object_).c_str())) {
+    for (int k = 0; k < int(s.objects.size()); ++k)
+      if (ImGui::Selectable(name(k).c_str(), k == object_)) object_ = k;
+    ImGui::EndCombo();
+  }
+  if (s.objects.size() > 1) {
+    char label[48];
+    std::snprintf(label, sizeof label, "edit all %zu objects at once", s.objects.size());
+    ImGui::Checkbox(label, &allObjects_);
+  }
+  if (ImGui::BeginTabBar("faces")) {
+    if (ImGui::BeginTabItem("front material")) {
+      materialEditor(Face::Front);
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("back material")) {
+      const scene::Object& o = s.objects[std::size_t(object_)];
+      bool separate = o.back.has_value();
+      if (ImGui::Checkbox("own back material", &separate)) editor_.setSeparateBack(object_, separate);
+      if (!s.model.twoSide)
+        ImGui::TextWrapped("Back faces use the front material unless two-sided lighting is on.");
+      materialEditor(Face::Back);
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+  // Tessellation of the selected object (or of every object of its kind).
+  const scene::Object& o = s.objects[std::size_t(object_)];
+  scene::MeshSpec m = o.mesh;
+  bool edited = false;
+  switch (m.kind) {
+    case scene::MeshKind::Sphere:
+    case scene::MeshKind::Cylinder: {
+      int v[2] = {m.slices, m.stacks};
+      edited = ImGui::DragInt2("slices, stacks", v, 0.2f, m.kind == scene::MeshKind::Sphere ? 2 : 1,
+                               scene::kMaxTessellation, "%d", kClamp);
+      m.slices = std::max(v[0], 3);
+      m.stacks = v[1];
+      break;
+    }
+    case scene::MeshKind::Torus: {
+      int v[2] = {m.sides, m.rings};
+      edited = ImGui::DragInt2("sides, rings", v, 0.2f, 3, scene::kMaxTessellation, "%d", kClamp);
+      m.sides = v[0];
+      m.rings = v[1];
+      break;
+    }
+    case scene::MeshKind::Plane:
+    case scene::MeshKind::Cube:
+      edited = ImGui::DragInt("divisions", &m.divisions, 0.1f, 1, scene::kMaxTessellation, "%d",
+                              kClamp);
+      break;
+  }
+  if (edited) allObjects_ ? editor_.setAllTessellation(m) : editor_.setTessellation(object_, m);
+  std::size_t triangles = 0;
+  for (const scene::Object& each : s.objects) triangles += scene::triangleCount(each.mesh);
+  ImGui::TextDisabled("%zu triangles in this object, %zu in the scene",
+                      scene::triangleCount(o.mesh), triangles);
+}
+
+void UiSession::materialEditor(Face face) {
+  const scene::Object& o = editor_.scene().objects[std::size_t(object_)];
+  const scene::Material& m = face == Face::Back && o.back ? *o.back : o.front;
+  ImGui::PushID(face == Face::Front ? "front" : "back");
+  const MaterialPreset* current = findPreset(m);
+  if (ImGui::BeginCombo("preset", current ? current->name : "(custom)")) {
+    for (const MaterialPreset& p : materialPresets()) {
+      if (ImGui::Selectable(p.name, &p == current))
+        allObjects_ ? editor_.applyPresetToAll(face, p) : editor_.applyPreset(object_, face, p);
+    }
+    ImGui::EndCombo();
+  }
+  const std::pair<const char*, MaterialColor> colours[] = {{"ambient", MaterialColor::Ambient},
+                                                           {"diffuse", MaterialColor::Diffuse},
+                                                           {"specular", MaterialColor::Specular},
+                                                           {"emission", MaterialColor::Emission}};
+  for (const auto& [label, which] : colours) {
+    glm::vec4 c = which == MaterialColor::Ambient    ? m.ambient
+                  : which == MaterialColor::Diffuse  ? m.diffuse
+                  : which == MaterialColor::Specular ? m.specular
+                                                     : m.emission;
+    if (ImGui::ColorEdit4(label, &c.x, kColorFlags)) {
+      allObjects_ ? editor_.setAllMaterialColor(face, which, c)
+                  : editor_.setMaterialColor(object_, face, which, c);
+    }
+  }
+  float shininess = m.shininess;
+  if (ImGui::SliderFloat("shininess", &shininess, 0.0f, kMaxShininess, "%.2f",
+                         ImGuiSliderFlags_Logarithmic | kClamp)) {
+    allObjects_ ? editor_.setAllShininess(face, shininess)
+                : editor_.setShininess(object_, face, shininess);
+  }
+  ImGui::PopID();
+}
+
+void UiSession::viewPanel(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::Begin("View", nullptr, kPanelFlags);
+  const char* names[] = {"GL", "reference", "side by side", "diff"};
+  for (int v = 0; v < 4; ++v) {
+    if (v) ImGui::SameLine();
+    char label[32];
+    std::snprintf(label, sizeof label, "%d %s", v + 1, names[v]);
+    if (ImGui::RadioButton(label, int(view_) == v)) view_ = ViewMode(v);
+  }
+  if (view_ == ViewMode::Diff) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x));
+    if (ImGui::BeginCombo("##scale", kHeatScales[heatScale_].name)) {
+      for (int k = 0; k < int(std::size(kHeatScales)); ++k)
+        if (ImGui::Selectable(kHeatScales[k].name, k == heatScale_)) heatScale_ = k;
+      ImGui::EndCombo();
+    }
+  }
+  // Both renderers' times and the current error.
+  if (gl_) {
+    if (!gl_->refusals.empty())
+      ImGui::TextColored(ImVec4(1, 0.6f, 0.3f, 1), "GL refuses this scene: %s",
+                         gl_->refusals.front().c_str());
+    else
+      ImGui::Text("GL %.1f ms (draw %.1f, read %.1f)%s", gl_->totalMs, gl_->frame.drawMs,
+                  gl_->frame.readMs, gl_->revision != editor_.revision() ? " ..." : "");
+  } else {
+    ImGui::TextDisabled("GL: rendering...");
+  }
+  ImGui::SameLine();
+  if (reference_ && reference_->output) {
+    ImGui::Text("| reference %.0f ms%s", reference_->totalMs,
+                reference_->revision != editor_.revision() ? " (computing...)" : "");
+  } else {
+    ImGui::TextDisabled("| reference: computing...");
+  }
+  ImGui::SameLine();
+  ImGui::TextDisabled("| UI %.1f ms", uiMs_);
+  if (diffValid_) {
+    ImGui::Text("max |GL - reference|: %.3g interior, %.3g with edges", maxInterior_, maxAll_);
+    if (worstX_ >= 0) {
+      ImGui::SameLine();
+      ImGui::TextDisabled("(worst interior pixel %d, %d)", worstX_, worstY_);
+    }
+  } else {
+    ImGui::TextDisabled("max |GL - reference|: waiting for both renderers");
+  }
+  if (view_ == ViewMode::Diff && diffValid_) {
+    // The colour bar of the heatmap: viridis from 0 to the scale.
+    const double scale = kHeatScales[heatScale_].value > 0 ? kHeatScales[heatScale_].value
+                                                            : std::max(maxInterior_, 1e-9);
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    const float barW = 200, barH = 10;
+    for (int k = 0; k < 50; ++k) {
+      float rgb[3];
+      compare::viridis(k / 49.0, rgb);
+      const ImU32 col = ImGui::ColorConvertFloat4ToU32(ImVec4(rgb[0], rgb[1], rgb[2], 1));
+      draw->AddRectFilled(ImVec2(at.x + barW * k / 50, at.y + 2),
+                          ImVec2(at.x + barW * (k + 1) / 50, at.y + 2 + barH), col);
+    }
+    ImGui::Dummy(ImVec2(barW, barH + 4));
+    ImGui::SameLine();
+    ImGui::Text("0 ... %.3g (max over RGB; white: coverage differs)", scale);
+  }
+  if (!status_.empty()) ImGui::TextDisabled("%s", status_.c_str());
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  pictures(origin, avail);
+  ImGui::End();
+}
+
+void UiSession::pictures(ImVec2 origin, ImVec2 area) {
+  const scene::Scene& s = editor_.scene();
+  const float iw = float(s.image.width), ih = float(s.image.height);
+  if (area.x < 8 || area.y < 8 || iw <= 0 || ih <= 0) return;
+  const bool two = view_ == ViewMode::SideBySide;
+  const float slotW = two ? (area.x - 8) / 2 : area.x;
+  const float scale = std::min(slotW / iw, area.y / ih);
+  const ImVec2 size(iw * scale, ih * scale);
+  auto place = [&](int slot) {
+    return ImVec2(origin.x + slot * (slotW + 8) + (slotW - size.x) / 2, origin.y);
+  };
+  switch (view_) {
+    case ViewMode::Gl:
+      picture(glTexture_, place(0), size, "gl");
+      break;
+    case ViewMode::Reference:
+      picture(referenceTexture_, place(0), size, "reference");
+      break;
+    case ViewMode::SideBySide:
+      picture(glTexture_, place(0), size, "gl");
+      picture(referenceTexture_, place(1), size, "reference");
+      break;
+    case ViewMode::Diff:
+      picture(diffValid_ ? diffTexture_ : Texture(), place(0), size, "diff");
+      break;
+  }
+}
+
+void UiSession::picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id) {
+  ImGui::SetCursorScreenPos(at);
+  if (t.ready()) {
+    ImGui::Image(t.id(), size);
+  } else {
+    ImGui::GetWindowDrawList()->AddRect(at, ImVec2(at.x + size.x, at.y + size.y),
+                                        IM_COL32(90, 90, 90, 255));
+    ImGui::SetCursorScreenPos(ImVec2(at.x + 8, at.y + 8));
+    ImGui::TextDisabled("%s: rendering...", id);
+  }
+  // The picture is a widget: dragging it orbits the camera (even past its edge), the wheel
+  // zooms, and the hover shows the terms at the pixel.
+  ImGui::SetCursorScreenPos(at);
+  ImGui::InvisibleButton(id, size);
+  ImGuiIO& io = ImGui::GetIO();
+  if (ImGui::IsItemActive() && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0))
+    editor_.orbit(io.MouseDelta.x * 0.5f, io.MouseDelta.y * 0.5f);
+  if (!ImGui::IsItemHovered()) return;
+  if (io.MouseWheel != 0) editor_.zoom(std::pow(1.1f, io.MouseWheel));
+  const scene::Scene& s = editor_.scene();
+  const int px = int((io.MousePos.x - at.x) / size.x * float(s.image.width));
+  const int py = int((io.MousePos.y - at.y) / size.y * float(s.image.height));
+  if (px >= 0 && py >= 0 && px < s.image.width && py < s.image.height && !ImGui::IsItemActive())
+    hoverTooltip(px, py);
+}
+
+void UiSession::hoverTooltip(int px, int py) {
+  ImGui::BeginTooltip();
+  ImGui::Text("pixel (%d, %d), row 0 at the top", px, py);
+  auto rgba = [](const char* what, const float* v) {
+    ImGui::Text("%-10s %.7f %.7f %.7f %.3f", what, v[0], v[1], v[2], v[3]);
+  };
+  if (gl_ && gl_->frame.ok() && gl_->frame.color.width > px && gl_->frame.color.height > py)
+    rgba("GL", gl_->frame.color.at(px, py));
+  const bool fresh = reference_ && reference_->output && reference_->revision == editor_.revision();
+  if (!fresh || reference_->output->color.width <= px || reference_->output->color.height <= py) {
+    ImGui::TextDisabled("reference: computing...");
+    ImGui::EndTooltip();
+    return;
+  }
+  const reference::RenderOutput<float>& out = *reference_->output;
+  rgba("reference", out.color.at(px, py));
+  const std::size_t i = out.index(px, py);
+  if (out.object[i] == reference::kNoObject) {
+    ImGui::TextDisabled("background");
+    ImGui::EndTooltip();
+    return;
+  }
+  const std::size_t object = std::size_t(out.object[i]);
+  const bool back = reference_->scene.model.twoSide && out.frontFacing[i] == 0;
+  ImGui::Text("object %zu (%s), triangle %d, %s face", object,
+              meshName(reference_->scene.objects[object].mesh.kind), out.triangle[i],
+              out.frontFacing[i] ? "front" : "back");
+  if (out.eyePosition.size() <= i) {
+    ImGui::EndTooltip();
+    return;
+  }
+  const glm::vec3 p = out.eyePosition[i], n = out.eyeNormal[i];
+  ImGui::Text("eye position (%.4f, %.4f, %.4f)  normal (%.4f, %.4f, %.4f)", p.x, p.y, p.z, n.x,
+              n.y, n.z);
+  try {
+    const reference::LightingSetup<float> setup =
+        reference::makeSetup<float>(reference_->scene, *reference_->prepared, object);
+    const reference::Terms<float> t =
+        reference::terms(setup, glm::vec4(p, 1.0f), n, back);
+    const std::vector<int> lights = reference::enabledLights(reference_->scene, object);
+    ImGui::Separator();
+    ImGui::TextDisabled("GL 2.1 §2.14.1 at this pixel's surface point, in float%s",
+                        reference_->scene.render.shade == scene::Shade::Phong
+                            ? ""
+                            : " (Gouraud and flat shading light the vertices, not here)");
+    if (ImGui::BeginTable("terms", 5, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg)) {
+      auto row = [](const char* term, const glm::vec4& c, const std::string& note) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(term);
+        for (int k = 0; k < 3; ++k) {
+          ImGui::TableNextColumn();
+          ImGui::Text("%.6f", c[k]);
+        }
+        ImGui::TableNextColumn();
+        ImGui::TextDisabled("%s", note.c_str());
+      };
+      row("emission", t.emission, "e_cm");
+      row("scene ambient", t.sceneAmbient, "a_cm * a_cs");
+      for (std::size_t j = 0; j < t.lights.size(); ++j) {
+        const reference::LightTerms<float>& l = t.lights[j];
+        const int gl = j < lights.size() ? lights[j] : int(j);
+        char name[32];
+        std::snprintf(name, sizeof name, "L%d ambient", gl);
+        row(name, l.ambient,
+            "att " + format("%.4g", l.attenuation) + ", spot " + format("%.4g", l.spot));
+        std::snprintf(name, sizeof name, "L%d diffuse", gl);
+        row(name, l.diffuse, "n.L = " + format("%.5f", l.nDotL));
+        std::snprintf(name, sizeof name, "L%d specular", gl);
+        row(name, l.specular,
+            "n.h = " + format("%.5f", l.nDotH) + ", (n.h)^s = " + format("%.5g", l.specularPower));
+      }
+      row("primary", t.result.primary, "clamped to [0, 1]");
+      if (reference_->scene.model.colorControl == scene::ColorControl::SeparateSpecular)
+        row("secondary", t.result.secondary, "separate specular");
+      ImGui::EndTable();
+    }
+  } catch (const std::exception& e) {
+    ImGui::TextDisabled("terms: %s", e.what());
+  }
+  ImGui::EndTooltip();
+}
+
+void UiSession::listingPanel(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::Begin("GL calls", nullptr, kPanelFlags);
+  if (ImGui::Button("Copy (C)")) copyRequested_ = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Export TOML + C (E)")) exportAll();
+  ImGui::SameLine();
+  if (ImGui::Button("Screenshot (S)")) screenshotRequested_ = true;
+  ImGui::TextWrapped("%zu calls from GL's initial state make this picture; %zu changed by %s.",
+                     listing_.size(), changedCount_,
+                     listingCause_.empty() ? "the last edit" : listingCause_.c_str());
+  ImGui::Separator();
+  ImGui::BeginChild("listing", ImVec2(0, 0), false, ImGuiWindowFlags_HorizontalScrollbar);
+  const float line = ImGui::GetTextLineHeightWithSpacing();
+  if (scrollToChange_) {
+    const auto first = std::find(changed_.begin(), changed_.end(), true);
+    if (first != changed_.end()) {
+      const float target = float(first - changed_.begin()) * line;
+      if (target < ImGui::GetScrollY() || target > ImGui::GetScrollY() + ImGui::GetWindowHeight() - 2 * line)
+        ImGui::SetScrollY(std::max(0.0f, target - 3 * line));
+    }
+    scrollToChange_ = false;
+  }
+  ImGuiListClipper clipper;
+  clipper.Begin(int(listing_.size()));
+  while (clipper.Step()) {
+    for (int k = clipper.DisplayStart; k < clipper.DisplayEnd; ++k) {
+      const bool hot = std::size_t(k) < changed_.size() && changed_[std::size_t(k)];
+      if (hot) {
+        const ImVec2 at = ImGui::GetCursorScreenPos();
+        ImGui::GetWindowDrawList()->AddRectFilled(
+            at, ImVec2(at.x + ImGui::CalcTextSize(listing_[std::size_t(k)].c_str()).x + 16, at.y + line),
+            IM_COL32(90, 75, 0, 255));
+        ImGui::TextColored(ImVec4(1.0f, 0.9f, 0.4f, 1.0f), "> %s", listing_[std::size_t(k)].c_str());
+      } else {
+        ImGui::Text("  %s", listing_[std::size_t(k)].c_str());
+      }
+    }
+  }
+  ImGui::EndChild();
+  ImGui::End();
+}
+
+void UiSession::keysWindow() {
+  ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f),
+                          ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::Begin("Keys", &showKeys_,
+               ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoMove);
+  if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_SizingFixedFit)) {
+    for (const auto& [key, what] : kKeyList) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextColored(ImVec4(1.0f, 0.9f, 0.4f, 1.0f), "%s", key);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(what);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::TextDisabled("Hover the picture: the lighting terms at that pixel.");
+  ImGui::End();
+}
+
+}  // namespace
+
+WindowResult runWindow(const WindowOptions& options) {
+  WindowResult result;
+  if (options.noUi && (options.scene.image.width > scene::kMaxImageSide ||
+                       options.scene.image.height > scene::kMaxImageSide)) {
+    result.status = WindowStatus::BadInput;
+    result.error = "the scene is too large for a window";
+    return result;
+  }
+  if (!glfwInit()) {
+    result.status = WindowStatus::NoDisplay;
+    result.error = glfwErrorText();
+    return result;
+  }
+  // A compatibility context (fixed-function GL): asking for 2.1 gives Mesa's highest
+  // compatibility profile. 8-bit RGBA with a 24-bit depth buffer, as OSMesa's.
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
+  glfwWindowHint(GLFW_RED_BITS, 8);
+  glfwWindowHint(GLFW_GREEN_BITS, 8);
+  glfwWindowHint(GLFW_BLUE_BITS, 8);
+  glfwWindowHint(GLFW_ALPHA_BITS, 8);
+  glfwWindowHint(GLFW_DEPTH_BITS, 24);
+  glfwWindowHint(GLFW_SAMPLES, 0);
+  glfwWindowHint(GLFW_RESIZABLE, options.noUi ? GLFW_FALSE : GLFW_TRUE);
+  const int width = options.noUi ? options.scene.image.width : options.width;
+  const int height = options.noUi ? options.scene.image.height : options.height;
+  const std::string title =
+      "lightlab window: " + (options.scene.name.empty() ? std::string("scene") : options.scene.name);
+  GLFWwindow* window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+  if (window == nullptr) {
+    result.status = WindowStatus::NoDisplay;
+    result.error = "no window with a GL compatibility context: " + glfwErrorText();
+    glfwTerminate();
+    return result;
+  }
+  Input input;
+  glfwSetWindowUserPointer(window, &input);
+  installCallbacks(window);
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(options.frames > 0 ? 0 : 1);  // scripted runs measure, not wait for vsync
+  if (options.noUi) {
+    SceneOnlySession session(options, window, result);
+    session.run();
+  } else {
+    // The scene's context: a hidden window's, current on the GL worker thread.
+    glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
+    GLFWwindow* sceneWindow = glfwCreateWindow(16, 16, "lightlab scene", nullptr, nullptr);
+    glfwDefaultWindowHints();
+    if (sceneWindow == nullptr) {
+      result.status = WindowStatus::NoDisplay;
+      result.error = "no second GL context for the scene: " + glfwErrorText();
+    } else {
+      {
+        UiSession session(options, window, sceneWindow, result);
+        session.run();
+      }
+      glfwDestroyWindow(sceneWindow);
+    }
+  }
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return result;
+}
+
+}  // namespace lightlab::window

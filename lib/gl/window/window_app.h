@@ -1,0 +1,61 @@
+// `lightlab window`: the picture and the genuine GL calls that made it, side by side, every
+// value editable live (GLFW, Dear ImGui with its GLFW and OpenGL2 backends). Library code:
+// returns a status and messages, never prints or exits; app/cmd_window.cpp does.
+#pragma once
+
+#include "scene/scene.h"
+
+#include <string>
+#include <vector>
+
+namespace lightlab::window {
+
+enum class ViewMode { Gl, Reference, SideBySide, Diff };
+
+struct WindowOptions {
+  scene::Scene scene;
+  std::string watchPath;            // reloaded when this file changes on disk (empty: none)
+  int width = 1280, height = 720;   // the window with the UI
+  int frames = 0;                   // > 0: scripted, exits after this many frames
+  std::string screenshot;           // PNG of the last scripted frame (empty: none)
+  bool noUi = false;                // only the scene, drawn straight into a window of its size
+  ViewMode view = ViewMode::Gl;
+  // Scripted measurements and tests:
+  bool drag = false;       // every frame, light 0's position moved as a drag of its widget would
+  bool exercise = false;   // resize the window (down to 1×1 and back) and iconify/restore it
+  std::string timingLog;   // CSV, one line per frame
+};
+
+struct WindowReport {
+  int frames = 0;
+  std::string renderer, version;  // GL_RENDERER and GL_VERSION of the window's context
+  int width = 0, height = 0;      // the window's framebuffer at the end
+  // UI thread, per frame (event handling, ImGui, upload of new results, swap), in ms.
+  double frameMeanMs = 0, frameMaxMs = 0;
+  double idleMeanMs = 0, idleMaxMs = 0;  // frames where nothing changed
+  double busyMeanMs = 0, busyMaxMs = 0;  // frames with an edit or a new result
+  int glRenders = 0, referenceRenders = 0;
+  double glMeanMs = 0, glMaxMs = 0;                // behind the UI: prepare + draw + read back
+  double referenceMeanMs = 0, referenceMaxMs = 0;  // behind the UI: prepare + render
+  std::vector<std::string> glErrors;  // every GL error seen (UI context and scene context)
+  bool iconifyTookEffect = false;     // exercise: the window manager did iconify the window
+};
+
+enum class WindowStatus {
+  Ok,
+  NoDisplay,    // no window system (exit 3): no DISPLAY, or no GL context for it
+  BadInput,     // the scene cannot be drawn as asked (exit 2)
+  GlError,      // GL reported an error (exit 1)
+  WriteFailed,  // the screenshot or an export could not be written (exit 2)
+};
+
+struct WindowResult {
+  WindowStatus status = WindowStatus::Ok;
+  std::string error;
+  std::vector<std::string> messages;  // what the session wrote (screenshots, exports)
+  WindowReport report;
+};
+
+WindowResult runWindow(const WindowOptions& options);
+
+}  // namespace lightlab::window

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Exit codes and messages of bad usage and bad input (DESIGN.md: 2), never a crash; every bad
+# scene of tests/scenes/bad gives its expected file:line:col message through the binary.
+source "$(dirname "$0")/cli_lib.sh"
+bad_dir=$SOURCE_DIR/tests/scenes/bad
+lit=$SOURCE_DIR/tests/cli/scenes/lit.toml
+
+# Usage
+expect 0 "$LIGHTLAB" --version
+grep -qE '^lightlab [0-9]' <<<"$out" || fail "--version prints '$out'"
+expect 0 "$LIGHTLAB" --help
+expect 2 "$LIGHTLAB"
+expect 2 "$LIGHTLAB" no-such-command
+expect 2 "$LIGHTLAB" render
+expect 2 "$LIGHTLAB" render ambient
+expect 2 "$LIGHTLAB" render ambient -o x.png --no-such-option
+expect 2 "$LIGHTLAB" render ambient -o x.png --driver nonexistent
+expect_err 'driver'
+expect 2 "$LIGHTLAB" render ambient -o x.png --backend nonexistent
+expect 2 "$LIGHTLAB" render ambient -o x.jpg
+expect_err 'x\.jpg.*\.png.*\.exr'
+expect 2 "$LIGHTLAB" render ambient -o noextension
+for size in 0x10 10x0 -5x10 10x 10 axb 10x10x10 16385x1 1x16385 16384x8193 99999999999x1; do
+  expect 2 "$LIGHTLAB" render ambient -o x.png --size "$size"
+  expect_err -- '--size' "--size $size"
+done
+expect_no_file x.png x.jpg noextension
+
+# Scenes that are not there or not scenes
+expect 2 "$LIGHTLAB" render no-such-scene -o x.png
+expect_err "'no-such-scene' is neither a scene file nor a built-in scene"
+expect 2 "$LIGHTLAB" render missing.toml -o x.png
+expect_err 'missing\.toml'
+expect 2 "$LIGHTLAB" check missing.toml
+expect_err 'missing\.toml'
+mkdir -p adir.toml
+expect 2 "$LIGHTLAB" check adir.toml
+expect_err 'adir\.toml'
+head -c 4096 /dev/urandom >garbage.toml
+expect 2 "$LIGHTLAB" check garbage.toml
+expect_err '^garbage\.toml:[0-9]+:[0-9]+: error: '
+printf '[image]\nwidth = 64\n\0\0\0' >nul.toml
+expect 2 "$LIGHTLAB" check nul.toml
+printf '\xef\xbb\xbf[image]\nwidth = "\xff\xfe"\n' >badutf8.toml
+expect 2 "$LIGHTLAB" check badutf8.toml
+expect_err '^badutf8\.toml:2:'
+: >empty.toml  # every key is optional: an empty scene is GL's defaults
+expect 0 "$LIGHTLAB" check empty.toml
+# Over the loader's file size limit (16 MiB): refused before it is read.
+head -c $((17 << 20)) /dev/zero | tr '\0' '#' >huge.toml
+expect 2 "$LIGHTLAB" check huge.toml
+expect_err 'huge\.toml'
+expect_no_file x.png
+
+# Every bad scene: exit 2 from check and render, its "# expect:" message at its line:col, and
+# no output file from render.
+count=0
+for f in "$bad_dir"/*.toml; do
+  name=$(basename "$f")
+  want=$(sed -n 's/^# expect: //p' "$f" | head -1)
+  expect 2 "$LIGHTLAB" check "$f"
+  if [ -n "$want" ]; then
+    grep -qF -- "$f:${want%%: *}: error: ${want#*: }" <<<"$err" ||
+      fail "$name: check says '$(head -1 <<<"$err")', expected '$f:$want'"
+  fi
+  # A scene GL refuses but the reference renders (target = "reference") is not bad input for
+  # check; for `render` (GL) it is, and the message says why.
+  expect 2 "$LIGHTLAB" render "$f" -o "bad-$name.png"
+  expect_no_file "bad-$name.png"
+  count=$((count + 1))
+done
+[ "$count" -ge 40 ] || fail "only $count bad scenes found in $bad_dir"
+
+# The good ones pass, and check prints what it found.
+expect 0 "$LIGHTLAB" check "$lit" "$SOURCE_DIR"/app/scenes/*.toml
+grep -qF "$lit: ok (2 lights, 2 objects" <<<"$out" || fail "check output: $out"
+# One bad file among good ones: 2, and the good ones are still reported.
+expect 2 "$LIGHTLAB" check "$lit" "$bad_dir/enum_mesh.toml"
+grep -qF "$lit: ok" <<<"$out" || fail "check stopped at the bad file: $out"
+no_temporaries .
+finish

@@ -1,0 +1,61 @@
+# The window (lib/gl/window). The model tests need no display; the GL ones run under
+# `xvfb-run -a` (a private X server each), skipped with a message when xvfb-run is missing.
+if(NOT TARGET lightlab_window)
+  return()
+endif()
+
+foreach(name scene_editor_test scene_toml_test listing_diff_test)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE lightlab_window_model lightlab_scene GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE LIGHTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
+
+find_program(XVFB_RUN xvfb-run)
+if(NOT XVFB_RUN)
+  message(STATUS "xvfb-run not found: the window's GL tests are not registered (setup.sh --tests)")
+  return()
+endif()
+
+# One CTest entry per executable: each runs whole under its own X server.
+foreach(name window_pixels_test window_edit_test window_resize_test)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE lightlab_window GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE LIGHTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME window.${name} COMMAND ${XVFB_RUN} -a $<TARGET_FILE:${name}>)
+  set_tests_properties(window.${name} PROPERTIES TIMEOUT 300 LABELS "window")
+endforeach()
+
+# The command line: no display (exit 3, naming xvfb-run and lightlab render); the scripted
+# --no-ui screenshot against `lightlab render` (idiff: identical pixels).
+add_test(NAME window.cli.no_display
+  COMMAND ${CMAKE_COMMAND} -DLIGHTLAB=$<TARGET_FILE:lightlab>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/no_display.cmake)
+set_tests_properties(window.cli.no_display PROPERTIES LABELS "window")
+find_program(IDIFF idiff)
+if(IDIFF)
+  foreach(scene shading-flat shading-gouraud two-sided)
+    add_test(NAME window.cli.screenshot.${scene}
+      COMMAND ${CMAKE_COMMAND} -DLIGHTLAB=$<TARGET_FILE:lightlab> -DXVFB_RUN=${XVFB_RUN}
+              -DIDIFF=${IDIFF} -DSCENE=${scene} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-${scene}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/screenshot.cmake)
+    set_tests_properties(window.cli.screenshot.${scene} PROPERTIES TIMEOUT 120 LABELS "window")
+  endforeach()
+endif()
+
+# Frame times with the UI at 1280×720 under Xvfb (llvmpipe): logged (ctest -V, and the CSV
+# files), not asserted — only that the session ran without a GL error.
+foreach(scene intro-terms material-presets watt-kd-ks)
+  foreach(mode idle drag)
+    set(extra "")
+    if(mode STREQUAL "drag")
+      set(extra "--drag")
+    endif()
+    add_test(NAME window.timing.${scene}.${mode}
+      COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lightlab> window ${scene}
+              --size 1280x720 --frames 240 --stats ${extra}
+              --timing ${CMAKE_CURRENT_BINARY_DIR}/timing-${scene}-${mode}.csv)
+    set_tests_properties(window.timing.${scene}.${mode} PROPERTIES TIMEOUT 300
+      LABELS "window;timing" PASS_REGULAR_EXPRESSION "\"gl_errors\":\\[\\]")
+  endforeach()
+endforeach()

@@ -1,0 +1,110 @@
+// The scripted window without UI draws the same pixels as OSMesa: the window's own buffer is a
+// window-system buffer, which Mesa rasterizes y-down exactly as OSMesa's (LLVMPIPE.md;
+// measured here: bit-identical, where a framebuffer object differs by ~1e-5 in float).
+// Runs under xvfb-run (tests/window/CMakeLists.txt).
+#include "gl/backend.h"
+#include "gl/driver.h"
+#include "gl/window/window_app.h"
+#include "image/image.h"
+#include "scene/load.h"
+#include "scene/prepared.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace lightlab::window {
+namespace {
+
+scene::Scene gallery(const std::string& name) {
+  const scene::LoadResult r =
+      scene::loadScene(std::string(LIGHTLAB_SOURCE_DIR "/app/scenes/") + name + ".toml");
+  EXPECT_TRUE(r.ok()) << (r.diagnostics.empty() ? "" : r.diagnostics.front().format());
+  scene::Scene s = r.ok() ? *r.scene : scene::Scene{};
+  s.name = name;
+  return s;
+}
+
+image::Image8 osmesa(const scene::Scene& s) {
+  const scene::PreparedScene prepared = scene::prepare(s);
+  gl::BackendOptions options;
+  options.width = prepared.width;
+  options.height = prepared.height;
+  options.format = gl::PixelFormat::RGBA8;
+  gl::BackendResult created = gl::createBackend(options);
+  EXPECT_TRUE(created.backend) << created.error;
+  image::Image8 out(prepared.width, prepared.height);
+  if (!created.backend) return out;
+  gl::Driver driver(*created.backend);
+  const gl::DrawResult drawn = driver.draw(s, prepared);
+  EXPECT_TRUE(drawn.ok()) << drawn.error;
+  created.backend->readPixels8(out.pixels.data());
+  return out;
+}
+
+// (x, y, channel) of the first differing byte and how many differ.
+std::string firstDifference(const image::Image8& a, const image::Image& b, std::size_t& count) {
+  count = 0;
+  std::string first;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      for (int c = 0; c < 4; ++c) {
+        const int va = a.at(x, y)[c];
+        const int vb = int(std::lround(b.at(x, y)[c] * 255.0f));  // PNG read back as x/255
+        if (va == vb) continue;
+        if (count++ == 0)
+          first = "(" + std::to_string(x) + ", " + std::to_string(y) + ") channel " +
+                  std::to_string(c) + ": OSMesa " + std::to_string(va) + ", window " +
+                  std::to_string(vb);
+      }
+  return first;
+}
+
+class WindowPixels : public testing::TestWithParam<const char*> {};
+
+TEST_P(WindowPixels, NoUiScreenshotEqualsOsmesa) {
+  const scene::Scene s = gallery(GetParam());
+  ASSERT_FALSE(s.objects.empty());
+  const std::string png = (std::filesystem::temp_directory_path() /
+                           (std::string("lightlab-window-") + GetParam() + ".png"))
+                              .string();
+  WindowOptions options;
+  options.scene = s;
+  options.noUi = true;
+  options.frames = 3;
+  options.screenshot = png;
+  const WindowResult r = runWindow(options);
+  ASSERT_EQ(r.status, WindowStatus::Ok) << r.error;
+  EXPECT_TRUE(r.report.glErrors.empty());
+  EXPECT_EQ(r.report.frames, 3);
+  EXPECT_EQ(r.report.width, s.image.width);
+  EXPECT_EQ(r.report.height, s.image.height);
+  EXPECT_NE(r.report.renderer.find("llvmpipe"), std::string::npos) << r.report.renderer;
+
+  const image::ReadResult shot = image::read(png);
+  ASSERT_TRUE(shot.error.empty()) << shot.error;
+  const image::Image8 expected = osmesa(s);
+  ASSERT_EQ(shot.image.width, expected.width);
+  ASSERT_EQ(shot.image.height, expected.height);
+  std::size_t differing = 0;
+  const std::string first = firstDifference(expected, shot.image, differing);
+  EXPECT_EQ(differing, 0u) << "first at " << first;
+  // Not a blank picture: the scene is drawn (some pixel differs from the background).
+  std::size_t lit = 0;
+  const glm::vec4 bg = s.image.background;
+  for (int y = 0; y < expected.height; ++y)
+    for (int x = 0; x < expected.width; ++x)
+      if (std::abs(shot.image.at(x, y)[0] - bg.r) > 0.01f ||
+          std::abs(shot.image.at(x, y)[1] - bg.g) > 0.01f)
+        ++lit;
+  EXPECT_GT(lit, std::size_t(expected.width * expected.height / 50));
+  std::filesystem::remove(png);
+}
+
+// Flat, smooth and two-sided lighting (the three), and a spot and a grid.
+INSTANTIATE_TEST_SUITE_P(Gallery, WindowPixels,
+                         testing::Values("shading-flat", "shading-gouraud", "two-sided", "spot",
+                                         "material-presets", "watt-kd-ks"));
+
+}  // namespace
+}  // namespace lightlab::window
