@@ -58,10 +58,12 @@ std::string writeLevelImages(const fs::path& dir, const std::string& level, cons
   return put("mask.png", compare::classMask(gl.width, gl.height, classes));
 }
 
-// The heatmap's full scale: the threshold, so that anything at the top of the palette is at or
-// over the tolerance; at least the largest interior error seen, when that is larger.
+// The heatmap's full scale, in the comparison's unit: the largest error among the judged and
+// edge pixels, so that the palette shows where the errors are (the legend gives the scale);
+// the threshold when there is no error at all.
 double heatScale(const compare::Comparison& c) {
-  return std::max(c.tolerance.threshold(), c.interior.maxAbs) / 1.0;
+  const double worst = std::max(c.interior.maxAbs, c.edge.maxAbs);
+  return worst > 0 ? worst : c.tolerance.threshold();
 }
 
 }  // namespace
@@ -108,6 +110,10 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
 
   reference::RenderOptions ro;
   ro.yDown = yDown;
+  // GL rasterizes a "phong" scene with GL_SMOOTH (fixed-function GL has no per-pixel
+  // lighting): the raster levels compare like with like; the probe level judges Phong.
+  const bool phong = sceneIn.render.shade == scene::Shade::Phong;
+  if (phong) ro.shade = scene::Shade::Smooth;
   t0 = Clock::now();
   reference::RenderOutput<float> ref = reference::render<float>(sceneIn, prepared, ro);
   const double refFloatSeconds = since(t0);
@@ -127,6 +133,7 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
     compare::LevelResult l;
     l.level = "raster-float";
     l.what = "GL RGBA32F render against the reference in float, pixel by pixel";
+    if (phong) l.what += " (Gouraud on both sides: GL has no per-pixel lighting)";
     l.comparison = compare::compareImages(glFloat.color, ref.color, classes,
                                           compare::rasterFloatTolerance(profile), 1.0);
     l.glSeconds = glFloatSeconds;
@@ -161,14 +168,15 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
     compare::LevelResult l;
     l.level = "raster-rgba8";
     l.what = "GL RGBA8 render against the reference's RGBA8 conversion, in 8-bit levels";
+    if (phong) l.what += " (Gouraud on both sides)";
     l.comparison = compare::compareImages(gl8.color, ref8.color, classes,
                                           compare::raster8Tolerance(profile), 255.0);
     l.glSeconds = gl8Seconds;
     l.referenceSeconds = ref8Seconds;
+    l.heatmapScale = heatScale(l.comparison);  // in levels; the images hold level/255
     if (options.writeImages)
-      if (auto e =
-              writeLevelImages(dir, l.level, gl8.color, ref8.color, classes,
-                               std::max(1.0, l.comparison.interior.maxAbs) / 255.0, true, l.images);
+      if (auto e = writeLevelImages(dir, l.level, gl8.color, ref8.color, classes,
+                                    l.heatmapScale / 255.0, true, l.images);
           !e.empty()) {
         out.error = e;
         out.exitCode = kExitBadInput;

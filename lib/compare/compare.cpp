@@ -124,7 +124,9 @@ Comparison compareImages(const image::Image& gl, const image::Image& reference,
       double pixelMax = 0;
       std::uint32_t pixelUlps = 0;
       for (int ch = 0; ch < 3; ++ch) {
-        const double gv = double(g[ch]) * scale, rv = double(r[ch]) * scale;
+        // 8-bit images hold level/255 as float: round back to the level they came from.
+        const double gv = scale == 1.0 ? double(g[ch]) : std::nearbyint(double(g[ch]) * scale);
+        const double rv = scale == 1.0 ? double(r[ch]) : std::nearbyint(double(r[ch]) * scale);
         const double d = std::fabs(gv - rv);
         pixelMax = std::max(pixelMax, d);
         acc->sumAbs += d;

@@ -66,8 +66,8 @@ struct Comparison {
   std::string verdict;  // "PASS" / "FAIL: …"
 };
 
-// gl and reference: same size. scale: 1 for float images, 255 for 8-bit levels (values are
-// compared after multiplying by scale, so that 8-bit metrics read in levels).
+// gl and reference: same size. scale: 1 for float images, 255 for 8-bit images (values are
+// compared as the integer levels they hold, so that 8-bit metrics read in levels).
 Comparison compareImages(const image::Image& gl, const image::Image& reference,
                          const std::vector<PixelClass>& classes, const Tolerance& tolerance,
                          double scale);

@@ -358,7 +358,7 @@ std::string scenePageHtml(const SceneResult& s, const Provenance& p) {
     h << "</ul><p>Run time: GL " << formatMs(l.glSeconds) << ", reference "
       << formatMs(l.referenceSeconds) << ".</p>\n";
     if (c.unstable.pixels == 0 && c.interior.pixels > 0 && l.comparison.tolerance.unit == "float") {
-      h << "<p>ulp histogram (interior and edge values): ";
+      h << "<p>ulp histogram of the interior values (bucket: count): ";
       for (std::size_t b = 0; b < c.interior.ulpHistogram.size(); ++b)
         if (c.interior.ulpHistogram[b])
           h << (b == 0   ? std::string("0")

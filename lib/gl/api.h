@@ -85,7 +85,8 @@ namespace lightlab::gl {
   X(glGenBuffers, PFNGLGENBUFFERSPROC)                           \
   X(glDeleteBuffers, PFNGLDELETEBUFFERSPROC)                     \
   X(glBindBuffer, PFNGLBINDBUFFERPROC)                           \
-  X(glBufferData, PFNGLBUFFERDATAPROC)
+  X(glBufferData, PFNGLBUFFERDATAPROC)                           \
+  X(glClipControl, PFNGLCLIPCONTROLPROC)
 
 struct Api {
 #define LIGHTLAB_GL_DECLARE_CORE(name) decltype(&::name) name = nullptr;

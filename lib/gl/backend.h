@@ -14,6 +14,25 @@ class DriverSession;  // the Driver's state code, shared by every level (driver_
 enum class PixelFormat { RGBA32F, RGBA8 };
 enum class BackendKind { OSMesa, Egl };
 
+// How the EGL backend's framebuffer object (drawn y-up by Mesa, where OSMesa's window-system
+// buffer is drawn y-down) is made to give OSMesa's pixels.
+enum class EglOrientation {
+  // ClipControl where the context has it (GL 4.5 or GL_ARB_clip_control), else FlipProjection.
+  Auto,
+  // glClipControl(GL_UPPER_LEFT, GL_NEGATIVE_ONE_TO_ONE) once at creation: Mesa then sets the
+  // FBO's viewport, facing and fill-rule tie-break (bottom_edge_rule) exactly as for OSMesa's
+  // buffer. The Driver issues OSMesa's calls unchanged. Measured: every gallery scene bit-
+  // identical to OSMesa, float and RGBA8, llvmpipe and softpipe.
+  ClipControl,
+  // The Driver flips what it draws (Backend::flipY): projection's y row negated, GL_CW front
+  // face. Measured: identical to OSMesa on softpipe; on llvmpipe not where a pixel centre lies
+  // exactly on an edge (attenuation, coloured-lights: the fill rule breaks the tie the other
+  // way, since bottom_edge_rule follows the buffer's orientation, not the projection).
+  FlipProjection,
+  // A plain y-up FBO: yDown() false, rows reversed on read; the reference rasterizes y-up.
+  YUp,
+};
+
 struct BackendOptions {
   BackendKind kind = BackendKind::OSMesa;
   std::string driver = "llvmpipe";  // OSMesa's Gallium driver: llvmpipe | softpipe
@@ -21,9 +40,7 @@ struct BackendOptions {
   int height = 512;
   PixelFormat format = PixelFormat::RGBA32F;
   int eglDevice = -1;  // EGL: -1 surfaceless, else EGL_EXT_platform_device index
-  // EGL: draw the framebuffer object y-flipped (Backend::flipY) so that a scene gives the pixels
-  // OSMesa gives, bit for bit; false: a plain y-up FBO (yDown() false, rows reversed on read).
-  bool eglFlipY = true;
+  EglOrientation eglOrientation = EglOrientation::Auto;
 };
 
 struct ContextInfo {
@@ -46,13 +63,14 @@ class Backend {
   virtual void readPixels(float* rgba) const = 0;
   // 8-bit buffers only: the raw bytes, row 0 at the top.
   virtual void readPixels8(unsigned char* rgba) const = 0;
-  // True when the image is rasterized y-down: OSMesa's window-system buffer, or an FBO drawn
-  // y-flipped (flipY); false for a plain y-up FBO. The reference rasterizes the same way.
+  // True when the image is rasterized y-down: OSMesa's window-system buffer, an FBO under
+  // glClipControl(GL_UPPER_LEFT) or drawn flipped (flipY); false for a plain y-up FBO. The
+  // reference rasterizes the same way.
   virtual bool yDown() const = 0;
   // True when the Driver must flip what it draws: the projection's y row negated and the front
-  // face swapped (glFrontFace(GL_CW), so facing is unchanged). A y-up FBO drawn so is
-  // rasterized exactly as OSMesa's y-down buffer (measured bit-identical, LLVMPIPE.md), and
-  // its rows come out top first. Not pure: backends made elsewhere (the window) keep false.
+  // face swapped (glFrontFace(GL_CW), so facing is unchanged), so that a y-up FBO holds the
+  // image top row first, rasterized as OSMesa's y-down buffer (but for the fill rule's
+  // tie-break: EglOrientation::FlipProjection). Not pure: backends made elsewhere keep false.
   virtual bool flipY() const { return false; }
   // Makes this context current on the calling thread; false if the window system refused.
   // The Driver and readPixels call it, so several backends can live in one thread.

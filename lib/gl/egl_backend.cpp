@@ -108,7 +108,7 @@ class EglBackend final : public Backend {
         width_(options.width),
         height_(options.height),
         format_(options.format),
-        flip_(options.eglFlipY) {}
+        orientation_(options.eglOrientation) {}
 
   ~EglBackend() override {
     if (context_ == EGL_NO_CONTEXT) return;
@@ -170,9 +170,10 @@ class EglBackend final : public Backend {
   int width() const override { return width_; }
   int height() const override { return height_; }
   PixelFormat format() const override { return format_; }
-  // Drawn flipped, the FBO is rasterized as OSMesa's y-down buffer (see flipY in backend.h).
-  bool yDown() const override { return flip_; }
-  bool flipY() const override { return flip_; }
+  // Under clip control or drawn flipped, the FBO is rasterized as OSMesa's y-down buffer
+  // (EglOrientation in backend.h).
+  bool yDown() const override { return orientation_ != EglOrientation::YUp; }
+  bool flipY() const override { return orientation_ == EglOrientation::FlipProjection; }
 
   bool makeCurrent() const override {
     eglBindAPI(EGL_OPENGL_API);  // eglGetCurrentContext answers for the bound API
@@ -240,23 +241,47 @@ class EglBackend final : public Backend {
     // A surfaceless context starts with a 0×0 viewport; the Driver takes GL's initial state to
     // be a viewport covering the buffer, as a window-system buffer's is.
     api_.glViewport(0, 0, width_, height_);
+    return orient();
+  }
+
+  // GL_ARB_clip_control is core in GL 4.5 (llvmpipe); softpipe's 3.3 context lists it.
+  bool hasClipControl() const {
+    const std::string version = info_.version;
+    const bool gl45 = version.size() >= 3 && (version[0] > '4' || (version[0] == '4' && version[2] >= '5'));
+    const GLubyte* extensions = api_.glGetString(GL_EXTENSIONS);
+    return gl45 || hasExtension(reinterpret_cast<const char*>(extensions), "GL_ARB_clip_control");
+  }
+
+  std::string orient() {
+    if (orientation_ == EglOrientation::Auto)
+      orientation_ = hasClipControl() ? EglOrientation::ClipControl : EglOrientation::FlipProjection;
+    if (orientation_ != EglOrientation::ClipControl) return {};
+    if (!hasClipControl() || api_.glClipControl == nullptr)
+      return "EglOrientation::ClipControl asked for, but " + info_.renderer + " (" + info_.version +
+             ") has no GL_ARB_clip_control";
+    // Window y counted from the top (ARB_clip_control): Mesa flips the FBO's viewport, facing
+    // and edge rule back to what it uses for a window-system buffer.
+    api_.glClipControl(GL_UPPER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+    const GLenum error = api_.glGetError();
+    if (error != GL_NO_ERROR) return "glClipControl(GL_UPPER_LEFT): " + enumName(error);
     return {};
   }
 
-  // glReadPixels gives the FBO's rows bottom first: drawn flipped, that is the image's top.
+  // glReadPixels gives the FBO's rows in memory order, GL's y = 0 first: the image's top row
+  // under clip control or drawn flipped, its bottom row for a plain y-up FBO.
   void read(GLenum type, void* out, std::size_t channelBytes) const {
     if (!makeCurrent()) return;
     api_.glFinish();
     api_.glReadPixels(0, 0, width_, height_, GL_RGBA, type, out);  // rows of 4·channel bytes:
                                                                    // aligned for PACK_ALIGNMENT 4
-    if (!flip_) reverseRows(out, width_, height_, 4 * channelBytes);
+    if (orientation_ == EglOrientation::YUp) reverseRows(out, width_, height_, 4 * channelBytes);
   }
 
   EGLDisplay display_;
   EGLContext context_ = EGL_NO_CONTEXT;
   int width_, height_;
   PixelFormat format_;
-  bool flip_;
+  EglOrientation orientation_;
   GLuint fbo_ = 0, colour_ = 0, depth_ = 0;
   Api api_;
   ContextInfo info_;

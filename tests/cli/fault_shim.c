@@ -46,6 +46,7 @@ static void init(void) {
     else if (strncmp(item, "no-proc=", 8) == 0) snprintf(procMissing, sizeof procMissing, "%s", item + 8);
     else if (strncmp(item, "gl=", 3) == 0) snprintf(glFault, sizeof glFault, "%s", item + 3);
     else if (strncmp(item, "call=", 5) == 0) faultCall = atoi(item + 5);
+    else if (strcmp(item, "none") == 0) continue;
     else fprintf(stderr, "llfault: unknown LLFAULT item '%s'\n", item);
   }
 }

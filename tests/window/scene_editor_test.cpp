@@ -183,9 +183,10 @@ TEST(SceneEditor, UndoRedoAndGestures) {
   EXPECT_TRUE(e.undo());
   EXPECT_NE(e.revision(), r0);
   EXPECT_EQ(e.scene().model.ambient, s.model.ambient);
-  EXPECT_EQ(e.scene().objects[0].front.shininess, 64.0f);
+  EXPECT_EQ(e.scene().objects[0].front.shininess, 100.0f);
   EXPECT_EQ(e.scene().camera.eye, eye);  // undo leaves the view alone
   EXPECT_TRUE(e.undo());
+  EXPECT_EQ(e.scene().objects[0].front.shininess, 64.0f);
   EXPECT_TRUE(e.undo());
   EXPECT_FALSE(e.undo());
   scene::Scene withEye = s;
@@ -231,15 +232,23 @@ TEST(SceneEditor, LightSpaceSwitchKeepsTheLightInPlace) {
   scene::Scene s = gallery("point-sources");
   s.camera.eye = {3.0f, 2.0f, 6.0f};
   SceneEditor e(s);
-  const glm::vec4 eyeBefore = e.state().lights[0].position;
-  ASSERT_EQ(e.state().lights[0].space, scene::LightSpace::Eye);
-  EXPECT_TRUE(e.setLightSpace(0, scene::LightSpace::World));
+  ASSERT_EQ(e.state().lights[0].space, scene::LightSpace::World);
+  ASSERT_NE(e.state().lights[0].position.w, 0.0f);
   const glm::vec4 world = e.state().lights[0].position;
-  const glm::vec4 eyeAfter = e.eyeFromWorld() * world;
-  for (int k = 0; k < 4; ++k) EXPECT_NEAR(eyeAfter[k], eyeBefore[k], 1e-5f) << k;
-  // Orbiting moves an eye light with the camera, not a world light.
+  const glm::vec4 eye = e.eyeFromWorld() * world;
+  EXPECT_TRUE(e.setLightSpace(0, scene::LightSpace::Eye));
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(e.state().lights[0].position[k], eye[k], 1e-5f) << k;
+  // An eye-fixed light moves with the camera; switched back it is in the world again.
   e.orbit(40.0f, 0.0f);
-  EXPECT_EQ(e.state().lights[0].position, world);
+  const glm::vec4 eyeNow = e.state().lights[0].position;
+  EXPECT_TRUE(e.setLightSpace(0, scene::LightSpace::World));
+  const glm::vec4 back = e.eyeFromWorld() * e.state().lights[0].position;
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(back[k], eyeNow[k], 1e-5f) << k;
+  // A world light does not move when the camera does (its world position is unchanged).
+  const glm::vec4 fixed = e.state().lights[0].position;
+  e.orbit(-25.0f, 10.0f);
+  EXPECT_EQ(e.state().lights[0].position, fixed);
+  EXPECT_FALSE(e.setLightSpace(0, scene::LightSpace::World));  // already there
 }
 
 // Orbit keeps the distance to the centre (float rotation: relative 1e-6 per step, 10 steps);

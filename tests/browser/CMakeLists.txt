@@ -1,0 +1,1 @@
+# HTML reports in a real browser (filled in below).
