@@ -5,7 +5,9 @@
 #include "builtin_scenes.h"
 #include "compare/report.h"
 #include "image/atomic_file.h"
+#include "reference/renderer.h"
 #include "scene/mesh.h"
+#include "scene/prepared.h"
 
 #include <algorithm>
 #include <chrono>
@@ -30,7 +32,8 @@ struct GalleryArgs {
 struct Entry {
   const scene::Scene* scene;
   bool rendered = false;
-  std::string note;  // why not rendered, or the GL renderer
+  bool byReference = false;  // GL cannot render it (Phong, or outside GL's ranges)
+  std::string note;          // why not rendered, or the GL renderer
   double seconds = 0;
   std::size_t triangles = 0;
 };
@@ -59,7 +62,10 @@ std::string indexHtml(const std::vector<Entry>& entries, const std::string& rend
     h << "<br><code>" << compare::htmlEscape(s.name) << "</code>";
     if (e.rendered)
       h << " · <a href='" << compare::htmlEscape(s.name) << ".exr'>exr</a> · " << e.triangles
-        << " triangles · " << compare::formatMs(e.seconds);
+        << " triangles · " << compare::formatMs(e.seconds)
+        << (e.byReference ? " · <b>rendered by the reference</b>: GL cannot (per-pixel "
+                            "lighting, or values outside GL's ranges)"
+                          : "");
     h << "<p>" << compare::htmlEscape(s.info.notice) << "</p></figcaption></figure>\n";
   }
   h << "</div>\n" << compare::htmlFoot();
@@ -103,8 +109,36 @@ int runGallery(const GalleryArgs& a) {
     progress.step(s.name);
     Entry e{&s};
     for (const auto& o : s.objects) e.triangles += scene::triangleCount(o.mesh);
-    if (!scene::glRefusals(s).empty()) {
-      e.note = "reference only: outside GL's ranges (target = \"reference\")";
+    // What GL cannot show — values outside its ranges, per-pixel (Phong) lighting — the
+    // reference renders, and the contact sheet says so.
+    if (!scene::glRefusals(s).empty() || s.render.shade == scene::Shade::Phong) {
+      const auto start = std::chrono::steady_clock::now();
+      const scene::PreparedScene prepared = scene::prepare(s, width, height);
+      reference::RenderOptions ro;
+      reference::RenderOutput<float> r8 = reference::render<float>(s, prepared, ro);
+      e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!r8.error.empty()) {
+        std::cerr << "lightlab gallery: " << s.name << ": error: reference: " << r8.error << "\n";
+        e.note = "reference error: " + r8.error;
+        ++failures;
+        entries.push_back(e);
+        continue;
+      }
+      e.byReference = true;
+      const fs::path base = fs::path(a.out) / s.name;
+      Provenance p{"lightlab reference (float)",
+                   "OpenGL 2.1 §2.14.1",
+                   LIGHTLAB_COMMIT,
+                   cpuFeatures(),
+                   "",
+                   s.name};
+      std::string error = image::writePng(base.string() + ".png", r8.color, metadataFor(p));
+      if (error.empty()) error = image::writeExr(base.string() + ".exr", r8.color, metadataFor(p));
+      if (!error.empty()) {
+        std::cerr << "lightlab gallery: error: " << error << "\n";
+        return kExitBadInput;
+      }
+      e.rendered = true;
       entries.push_back(e);
       continue;
     }
@@ -147,8 +181,11 @@ int runGallery(const GalleryArgs& a) {
   }
   std::cout << "gallery: " << entries.size() << " scenes, "
             << std::count_if(entries.begin(), entries.end(),
-                             [](const Entry& e) { return e.rendered; })
-            << " rendered by GL → " << index << "\n";
+                             [](const Entry& e) { return e.rendered && !e.byReference; })
+            << " rendered by GL, "
+            << std::count_if(entries.begin(), entries.end(),
+                             [](const Entry& e) { return e.byReference; })
+            << " by the reference → " << index << "\n";
   return failures ? kExitFailed : kExitOk;
 }
 

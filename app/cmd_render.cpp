@@ -1,6 +1,9 @@
 // lightlab render SCENE -o FILE: one image; the format follows the extension.
 #include "common.h"
 
+#include "reference/renderer.h"
+#include "scene/prepared.h"
+
 #include <filesystem>
 #include <iostream>
 
@@ -9,7 +12,38 @@ namespace {
 
 struct RenderArgs {
   std::string scene, output, renderer = "gl", backend = "osmesa", driver = "llvmpipe", size;
+  std::string precision = "float";
+  int threads = 0;
 };
+
+// The reference in T: the same meshes and float matrices as GL, rasterized as llvmpipe does in
+// OSMesa's y-down buffer; .png quantized as llvmpipe writes RGBA8.
+template <class T>
+int renderReference(const scene::Scene& scene, const RenderArgs& a, int width, int height, bool png,
+                    const std::string& hash) {
+  const scene::PreparedScene prepared = scene::prepare(scene, width, height);
+  reference::RenderOptions options;
+  options.rgba8 = png;
+  options.threads = a.threads;
+  reference::RenderOutput<T> out = reference::render<T>(scene, prepared, options);
+  if (!out.error.empty()) {
+    std::cerr << "lightlab render: error: reference: " << out.error << "\n";
+    return kExitFailed;
+  }
+  Provenance p{"lightlab reference (" + a.precision + ")",
+               "OpenGL 2.1 §2.14.1",
+               LIGHTLAB_COMMIT,
+               cpuFeatures(),
+               "",
+               hash};
+  const std::string error = png ? image::writePng(a.output, out.color8, metadataFor(p))
+                                : image::writeExr(a.output, out.color, metadataFor(p));
+  if (!error.empty()) {
+    std::cerr << "lightlab render: error: " << error << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
 
 int runRender(const RenderArgs& a) {
   const std::string ext = std::filesystem::path(a.output).extension().string();
@@ -29,8 +63,16 @@ int runRender(const RenderArgs& a) {
       return kExitBadInput;
     }
   }
-  selectDriver(a.driver);
   const bool png = ext == ".png";
+  if (a.renderer == "reference") {
+    const std::string hash = sceneHash(text);
+    if (a.precision == "double")
+      return renderReference<double>(*scene, a, width, height, png, hash);
+    if (a.precision == "long-double")
+      return renderReference<long double>(*scene, a, width, height, png, hash);
+    return renderReference<float>(*scene, a, width, height, png, hash);
+  }
+  selectDriver(a.driver);
   GlRender r =
       renderGl(*scene, png ? gl::PixelFormat::RGBA8 : gl::PixelFormat::RGBA32F, width, height,
                a.driver, a.backend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa);
@@ -60,9 +102,15 @@ Runner addRender(CLI::App& cmd) {
   cmd.add_option("scene", a->scene, "scene file or built-in scene name")->required();
   cmd.add_option("-o,--output", a->output, "output image: .png (RGBA8 render) or .exr (RGBA32F)")
       ->required();
-  cmd.add_option("--renderer", a->renderer, "gl")
-      ->check(CLI::IsMember({"gl"}))
+  cmd.add_option("--renderer", a->renderer,
+                 "gl: genuine OpenGL; reference: the CPU pipeline (also renders target = "
+                 "\"reference\" scenes)")
+      ->check(CLI::IsMember({"gl", "reference"}))
       ->capture_default_str();
+  cmd.add_option("--precision", a->precision, "the reference's arithmetic")
+      ->check(CLI::IsMember({"float", "double", "long-double"}))
+      ->capture_default_str();
+  cmd.add_option("--threads", a->threads, "the reference's threads (0: every core)");
   cmd.add_option("--backend", a->backend, "GL backend")
       ->check(CLI::IsMember({"osmesa", "egl"}))
       ->capture_default_str();

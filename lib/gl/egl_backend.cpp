@@ -7,6 +7,9 @@
 //   initialized, and the surfaceless display is one per process (eglInitialize again is a no-op),
 //   so as with OSMesa: one process per driver. A device display initialized later reads it
 //   afresh; the renderer check below catches any mix-up.
+// - Mesa draws an FBO y-up and OSMesa's buffer y-down; glClipControl(GL_UPPER_LEFT) makes Mesa
+//   set the FBO's viewport, facing and fill-rule tie-break as for OSMesa's buffer, so the same
+//   calls give the same pixels, bit for bit (EglOrientation, backend.h).
 // - An OSMesa context and an EGL context share Mesa's libglapi dispatch. After OSMesaMakeCurrent,
 //   eglGetCurrentContext still names the EGL context, but GL calls reach the OSMesa one, and
 //   eglMakeCurrent with the context EGL believes current is a no-op. makeCurrent() therefore

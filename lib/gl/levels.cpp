@@ -26,7 +26,8 @@ bool isSoftpipe(const Backend& backend) { return backend.info().renderer.rfind("
 // point's GL_3D_COLOR data unless the point was clipped. Returns an error, empty when the
 // buffer has the expected shape.
 std::string parseFeedback(const float* data, std::size_t size, std::size_t first,
-                          std::size_t count, std::vector<FeedbackVertex>& vertices) {
+                          std::size_t count, float flipHeight,
+                          std::vector<FeedbackVertex>& vertices) {
   std::size_t at = 0;
   std::size_t current = SIZE_MAX;  // vertex of the last pass-through, SIZE_MAX: none yet
   while (at < size) {
@@ -44,7 +45,8 @@ std::string parseFeedback(const float* data, std::size_t size, std::size_t first
         return "a feedback point without its own pass-through token";
       FeedbackVertex& v = vertices[current];
       v.present = true;
-      v.window = {data[at + 1], data[at + 2], data[at + 3]};
+      v.window = {data[at + 1], flipHeight > 0.0f ? flipHeight - data[at + 2] : data[at + 2],
+                  data[at + 3]};
       v.color = {data[at + 4], data[at + 5], data[at + 6], data[at + 7]};
       at += 8;
     } else {
@@ -75,6 +77,18 @@ FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
                      " vertices, feedback indexes at most 2^24 (a float pass-through token)";
       return result;
     }
+  }
+
+  // Under glClipControl(GL_UPPER_LEFT) (the EGL backend's way to draw as OSMesa does) window y
+  // counts from the top. Mesa turns OSMesa's y-down buffer into GL's convention as height − y
+  // (st_cb_feedback.c); the same subtraction here gives the same float.
+  float flipHeight = 0.0f;
+  {
+    const Api& api = session.api();
+    GLint origin = GL_LOWER_LEFT;
+    api.glGetIntegerv(GL_CLIP_ORIGIN, &origin);
+    if (api.glGetError() != GL_NO_ERROR) origin = GL_LOWER_LEFT;  // a context without it
+    if (origin == GL_UPPER_LEFT) flipHeight = float(backend.height());
   }
 
   // Viewport (window coordinates depend on it); nothing is cleared: no pixel is drawn.
@@ -115,7 +129,8 @@ FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
         break;
       }
       const std::string parsed =
-          parseFeedback(buffer.data(), std::size_t(written), first, count, object.vertices);
+          parseFeedback(buffer.data(), std::size_t(written), first, count, flipHeight,
+                        object.vertices);
       if (!parsed.empty()) {
         result.error = "objects[" + std::to_string(k) + "]: " + parsed;
         break;

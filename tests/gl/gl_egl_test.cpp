@@ -1,5 +1,6 @@
-// The EGL backend (surfaceless, FBO drawn y-flipped) against OSMesa: the same scene gives the
-// same pixels, every pixel, bit for bit, float and RGBA8, over the whole gallery.
+// The EGL backend (surfaceless, an FBO under glClipControl(GL_UPPER_LEFT)) against OSMesa: the
+// same scene gives the same pixels, every pixel, bit for bit, float and RGBA8, over the whole
+// gallery; and the other orientations, measured.
 #include "gl/backend.h"
 #include "gl/call_trace.h"
 #include "gl/driver.h"
@@ -27,14 +28,14 @@ std::string processDriver() {
 }
 
 BackendResult make(BackendKind kind, PixelFormat format, int width, int height,
-                   bool flip = true, int device = -1) {
+                   EglOrientation orientation = EglOrientation::Auto, int device = -1) {
   BackendOptions options;
   options.kind = kind;
   options.driver = processDriver();
   options.width = width;
   options.height = height;
   options.format = format;
-  options.eglFlipY = flip;
+  options.eglOrientation = orientation;
   options.eglDevice = device;
   return createBackend(options);
 }
@@ -52,6 +53,13 @@ std::vector<scene::Scene> gallery() {
     if (loaded.ok() && scene::glRefusals(*loaded.scene).empty()) scenes.push_back(*loaded.scene);
   }
   return scenes;
+}
+
+const scene::Scene& byName(const std::vector<scene::Scene>& scenes, const std::string& name) {
+  for (const scene::Scene& s : scenes)
+    if (s.name == name) return s;
+  ADD_FAILURE() << "no gallery scene " << name;
+  return scenes.front();
 }
 
 // A plane [-1,1]² under ortho [-4,4]², lit head-on, translated into one quarter.
@@ -112,9 +120,15 @@ TEST(GlEgl, ContextIsTheRequestedDriverWithAnFbo) {
   EXPECT_EQ(info.backend, "egl");
   EXPECT_EQ(info.renderer.rfind(processDriver(), 0), 0u) << info.renderer;
   EXPECT_NE(info.version.find("Compatibility Profile"), std::string::npos) << info.version;
-  EXPECT_TRUE(made.backend->flipY());
-  EXPECT_TRUE(made.backend->yDown());  // drawn flipped: rasterized as OSMesa's buffer
-  BackendResult plain = make(BackendKind::Egl, PixelFormat::RGBA8, 16, 8, false);
+  // Both drivers have clip control: Auto takes it, and the Driver flips nothing.
+  EXPECT_FALSE(made.backend->flipY());
+  EXPECT_TRUE(made.backend->yDown());  // rasterized as OSMesa's buffer
+  BackendResult flipped =
+      make(BackendKind::Egl, PixelFormat::RGBA8, 16, 8, EglOrientation::FlipProjection);
+  ASSERT_TRUE(flipped.backend) << flipped.error;
+  EXPECT_TRUE(flipped.backend->flipY());
+  EXPECT_TRUE(flipped.backend->yDown());
+  BackendResult plain = make(BackendKind::Egl, PixelFormat::RGBA8, 16, 8, EglOrientation::YUp);
   ASSERT_TRUE(plain.backend) << plain.error;
   EXPECT_FALSE(plain.backend->flipY());
   EXPECT_FALSE(plain.backend->yDown());
@@ -136,12 +150,13 @@ TEST(GlEgl, TheOtherDriverIsRefusedWithTheReason) {
       << other.error;
 }
 
-// Row 0 is the top row, flipped or not: a plane translated to +y lands in the first rows.
+// Row 0 is the top row in every orientation: a plane translated to +y lands in the first rows.
 TEST(GlEgl, RowZeroIsTheTopRow) {
-  for (bool flip : {true, false}) {
+  for (EglOrientation orientation : {EglOrientation::ClipControl, EglOrientation::FlipProjection,
+                                     EglOrientation::YUp}) {
     for (PixelFormat format : {PixelFormat::RGBA32F, PixelFormat::RGBA8}) {
       const int w = 16, h = 8;
-      BackendResult made = make(BackendKind::Egl, format, w, h, flip);
+      BackendResult made = make(BackendKind::Egl, format, w, h, orientation);
       ASSERT_TRUE(made.backend) << made.error;
       const scene::Scene s = planeScene(w, h, {2.0f, 2.0f, 0.0f});
       const Rendered r = render(*made.backend, s, scene::prepare(s));
@@ -150,23 +165,27 @@ TEST(GlEgl, RowZeroIsTheTopRow) {
         for (int x = 0; x < w; ++x) {
           const bool inside = x >= 10 && x <= 13 && y >= 1 && y <= 2;  // as gl_backend_test
           EXPECT_EQ(r.floats[(std::size_t(y) * w + x) * 4] > 0.5f, inside)
-              << "flip " << flip << " pixel (" << x << ", " << y << ")";
+              << "orientation " << int(orientation) << " pixel (" << x << ", " << y << ")";
         }
     }
   }
 }
 
-// The flip is the Driver's: an OSMesa trace has no glFrontFace and the scene's projection; an
-// EGL trace has glFrontFace(GL_CW) and the projection with its y row negated.
-TEST(GlEgl, FlipIsInTheEglTraceOnly) {
+// Under clip control the Driver issues exactly OSMesa's calls. Flipping the projection is the
+// Driver's: that trace has glFrontFace(GL_CW) and the projection with its y row negated.
+TEST(GlEgl, TracesOfEachOrientation) {
   const scene::Scene s = planeScene(16, 16, {0.0f, 0.0f, 0.0f});
   const scene::PreparedScene prepared = scene::prepare(s);
   BackendResult osmesa = make(BackendKind::OSMesa, PixelFormat::RGBA32F, 16, 16);
-  BackendResult egl = make(BackendKind::Egl, PixelFormat::RGBA32F, 16, 16);
-  ASSERT_TRUE(osmesa.backend && egl.backend) << osmesa.error << egl.error;
+  BackendResult clip = make(BackendKind::Egl, PixelFormat::RGBA32F, 16, 16);
+  BackendResult egl =
+      make(BackendKind::Egl, PixelFormat::RGBA32F, 16, 16, EglOrientation::FlipProjection);
+  ASSERT_TRUE(osmesa.backend && clip.backend && egl.backend) << osmesa.error << egl.error;
   const DrawResult a = Driver(*osmesa.backend).draw(s, prepared);
+  const DrawResult c = Driver(*clip.backend).draw(s, prepared);
   const DrawResult b = Driver(*egl.backend).draw(s, prepared);
-  ASSERT_TRUE(a.ok() && b.ok()) << a.error << b.error;
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << a.error << b.error << c.error;
+  EXPECT_EQ(c.trace.listing(), a.trace.listing());
   EXPECT_EQ(a.trace.count("glFrontFace"), 0u);
   EXPECT_EQ(b.trace.count("glFrontFace"), 1u);
   auto projection = [](const CallTrace& t) {
@@ -190,40 +209,59 @@ TEST(GlEgl, FlipIsInTheEglTraceOnly) {
 TEST(GlEgl, GalleryPixelsEqualOSMesa) {
   const std::vector<scene::Scene> scenes = gallery();
   ASSERT_GE(scenes.size(), 20u);
-  std::size_t compared = 0;
+  std::size_t compared = 0, pixels = 0, flipDiffering = 0;
   for (const scene::Scene& s : scenes) {
     const scene::PreparedScene prepared = scene::prepare(s);
     for (PixelFormat format : {PixelFormat::RGBA32F, PixelFormat::RGBA8}) {
       BackendResult osmesa = make(BackendKind::OSMesa, format, prepared.width, prepared.height);
       BackendResult egl = make(BackendKind::Egl, format, prepared.width, prepared.height);
-      ASSERT_TRUE(osmesa.backend && egl.backend) << osmesa.error << egl.error;
+      BackendResult flipped = make(BackendKind::Egl, format, prepared.width, prepared.height,
+                                   EglOrientation::FlipProjection);
+      ASSERT_TRUE(osmesa.backend && egl.backend && flipped.backend)
+          << osmesa.error << egl.error << flipped.error;
       const Rendered a = render(*osmesa.backend, s, prepared);
       const Rendered b = render(*egl.backend, s, prepared);
-      ASSERT_TRUE(a.drawn.ok() && b.drawn.ok()) << a.drawn.error << b.drawn.error;
+      const Rendered f = render(*flipped.backend, s, prepared);
+      ASSERT_TRUE(a.drawn.ok() && b.drawn.ok() && f.drawn.ok())
+          << a.drawn.error << b.drawn.error << f.drawn.error;
       const char* name = format == PixelFormat::RGBA32F ? "RGBA32F" : "RGBA8";
-      const std::string diff = format == PixelFormat::RGBA32F
-                                   ? differences(a.floats, b.floats, prepared.width)
-                                   : differences(a.bytes, b.bytes, prepared.width);
+      const bool floats = format == PixelFormat::RGBA32F;
+      const std::string diff = floats ? differences(a.floats, b.floats, prepared.width)
+                                      : differences(a.bytes, b.bytes, prepared.width);
+      const std::string flipDiff = floats ? differences(a.floats, f.floats, prepared.width)
+                                          : differences(a.bytes, f.bytes, prepared.width);
       EXPECT_TRUE(diff.empty()) << s.name << " " << name << ": " << diff;
-      std::printf("[ measured ] %-24s %-7s %dx%d: EGL vs OSMesa %s\n", s.name.c_str(), name,
-                  prepared.width, prepared.height, diff.empty() ? "identical" : diff.c_str());
+      std::printf("[ measured ] %-24s %-7s %dx%d: EGL (clip control) vs OSMesa %s\n",
+                  s.name.c_str(), name, prepared.width, prepared.height,
+                  diff.empty() ? "identical" : diff.c_str());
+      // The projection flip breaks fill-rule ties the other way on llvmpipe: measured, not
+      // asserted equal; such ties are pixel centres exactly on an edge, a small minority.
+      if (!flipDiff.empty()) {
+        std::printf("[ measured ] %-24s %-7s EGL (projection flip) vs OSMesa: %s\n",
+                    s.name.c_str(), name, flipDiff.c_str());
+        flipDiffering += std::stoul(flipDiff);
+      }
+      pixels += std::size_t(prepared.width) * std::size_t(prepared.height);
       ++compared;
     }
   }
   EXPECT_EQ(compared, 2 * scenes.size());
+  std::printf("[ measured ] projection flip: %zu of %zu pixels differ from OSMesa\n",
+              flipDiffering, pixels);
+  EXPECT_LT(flipDiffering, pixels / 1000);
 }
 
-// Unflipped, the FBO is rasterized y-up: not OSMesa's pixels in general (LLVMPIPE.md measured
+// A plain y-up FBO is rasterized y-up: not OSMesa's pixels in general (LLVMPIPE.md measured
 // ~1 ulp differences in smooth triangles), but the same image within float interpolation.
-TEST(GlEgl, UnflippedFboIsTheSameImageWithinRounding) {
+TEST(GlEgl, YUpFboIsTheSameImageWithinRounding) {
   const std::vector<scene::Scene> scenes = gallery();
   ASSERT_FALSE(scenes.empty());
-  const scene::Scene& s = scenes.front();
+  const scene::Scene& s = byName(scenes, "shading-gouraud");  // smooth, shiny: varied colours
   const scene::PreparedScene prepared = scene::prepare(s);
   BackendResult osmesa = make(BackendKind::OSMesa, PixelFormat::RGBA32F, prepared.width,
                               prepared.height);
-  BackendResult egl =
-      make(BackendKind::Egl, PixelFormat::RGBA32F, prepared.width, prepared.height, false);
+  BackendResult egl = make(BackendKind::Egl, PixelFormat::RGBA32F, prepared.width,
+                           prepared.height, EglOrientation::YUp);
   ASSERT_TRUE(osmesa.backend && egl.backend) << osmesa.error << egl.error;
   const Rendered a = render(*osmesa.backend, s, prepared);
   const Rendered b = render(*egl.backend, s, prepared);
@@ -238,7 +276,7 @@ TEST(GlEgl, UnflippedFboIsTheSameImageWithinRounding) {
     // 2 × 8 roundings of values ≤ 1 (docs/tolerance.md, raster-float) ≈ 9.5e-7
     far += d > 9.5e-7f ? 1 : 0;
   }
-  std::printf("[ measured ] %s unflipped EGL vs OSMesa: %zu values differ, %zu by more than "
+  std::printf("[ measured ] %s y-up EGL vs OSMesa: %zu values differ, %zu by more than "
               "9.5e-7 (of %zu)\n",
               s.name.c_str(), differing, far, a.floats.size());
   EXPECT_LT(far, a.floats.size() / 100);  // edge pixels only: well under 1% of the image
@@ -278,7 +316,7 @@ TEST(GlEgl, InterleavedWithOSMesaInOneThread) {
 TEST(GlEgl, LevelsEqualOSMesa) {
   const std::vector<scene::Scene> scenes = gallery();
   ASSERT_FALSE(scenes.empty());
-  const scene::Scene& s = scenes.front();
+  const scene::Scene& s = byName(scenes, "spot");  // positional spot lights, attenuation
   const scene::PreparedScene prepared = scene::prepare(s);
   BackendResult osmesa =
       make(BackendKind::OSMesa, PixelFormat::RGBA32F, prepared.width, prepared.height);
@@ -300,14 +338,12 @@ TEST(GlEgl, LevelsEqualOSMesa) {
         if (!va.present) continue;
         ++vertices;
         EXPECT_EQ(va.color, vb.color) << "object " << k << " vertex " << i;
-        EXPECT_EQ(va.window.x, vb.window.x);
-        EXPECT_EQ(va.window.z, vb.window.z);
-        // OSMesa's y is converted from its y-down buffer (height - y): one more rounding.
-        // |y| ≤ 2^10 here, so one rounding is at most 2^10 · 2^-24 = 6.1e-5.
+        // Window y too: OSMesa's is Mesa's height − y of its y-down buffer, EGL's the same
+        // subtraction in feedbackVertexColors of the same float.
+        EXPECT_EQ(va.window, vb.window) << "object " << k << " vertex " << i;
         const float dy = std::abs(va.window.y - vb.window.y);
         maxWindow = std::max(maxWindow, dy);
         windowDiffer += dy != 0.0f ? 1 : 0;
-        EXPECT_LE(dy, 6.1e-5f);
       }
     }
     std::printf("[ measured ] feedback %s: %zu vertices, colours identical, window y differs "
@@ -364,7 +400,8 @@ TEST(GlEgl, DevicePlatform) {
   if (software < 0) GTEST_SKIP() << "no Mesa software EGL device";
   const scene::Scene s = planeScene(32, 32, {1.0f, 1.0f, 0.0f});
   const scene::PreparedScene prepared = scene::prepare(s);
-  BackendResult device = make(BackendKind::Egl, PixelFormat::RGBA32F, 32, 32, true, software);
+  BackendResult device =
+      make(BackendKind::Egl, PixelFormat::RGBA32F, 32, 32, EglOrientation::Auto, software);
   BackendResult surfaceless = make(BackendKind::Egl, PixelFormat::RGBA32F, 32, 32);
   ASSERT_TRUE(device.backend && surfaceless.backend) << device.error << surfaceless.error;
   EXPECT_EQ(device.backend->info().renderer.rfind(processDriver(), 0), 0u);
@@ -373,8 +410,8 @@ TEST(GlEgl, DevicePlatform) {
   ASSERT_TRUE(a.drawn.ok() && b.drawn.ok());
   EXPECT_EQ(a.floats, b.floats);
 
-  BackendResult missing = make(BackendKind::Egl, PixelFormat::RGBA32F, 8, 8, true,
-                               int(info.devices.size()));
+  BackendResult missing = make(BackendKind::Egl, PixelFormat::RGBA32F, 8, 8,
+                               EglOrientation::Auto, int(info.devices.size()));
   EXPECT_FALSE(missing.backend);
   EXPECT_NE(missing.error.find("does not exist"), std::string::npos) << missing.error;
 }

@@ -45,7 +45,7 @@ Rendered osmesa(const scene::Scene& s) {
   gl::Driver driver(*created.backend);
   gl::DrawResult drawn = driver.draw(s, prepared);
   EXPECT_TRUE(drawn.ok()) << drawn.error;
-  created.backend->readPixels8(r.pixels.data());
+  created.backend->readPixels8(r.pixels.pixels.data());
   r.trace = std::move(drawn.trace);
   return r;
 }

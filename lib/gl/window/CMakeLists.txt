@@ -21,7 +21,8 @@ add_library(lightlab_window
   workers.cpp
   window_app.cpp)
 target_include_directories(lightlab_window PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+# Order matters: libimgui.a before libGL (it needs gl*), libGL before libOSMesa (lightlab_gl's).
 target_link_libraries(lightlab_window
-  PUBLIC PkgConfig::GLlib glfw lightlab_window_model lightlab_gl lightlab_scene lightlab_image
-         lightlab_reference lightlab_compare Threads::Threads
-  PRIVATE PkgConfig::ImGui)
+  PUBLIC PkgConfig::ImGui PkgConfig::GLlib glfw lightlab_window_model lightlab_gl
+         lightlab_scene lightlab_image lightlab_reference lightlab_compare Threads::Threads)
+target_compile_definitions(lightlab_window PUBLIC LIGHTLAB_HAS_WINDOW=1)
