@@ -9,11 +9,11 @@ add_custom_command(OUTPUT ${embedded}
   COMMENT "Embedding the gallery scenes")
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(lightlab main.cpp common.cpp comparison.cpp builtin_scenes.cpp ${command_sources} ${embedded})
+add_executable(lightlab main.cpp common.cpp comparison.cpp builtin_scenes.cpp ${command_sources} ${embedded} stability/cases.cpp stability/evaluate.cpp stability/gl_run.cpp stability/verdict.cpp stability/report.cpp)
 target_include_directories(lightlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(lightlab PRIVATE LIGHTLAB_VERSION="${PROJECT_VERSION}"
   LIGHTLAB_COMMIT="${LIGHTLAB_COMMIT}")
-target_link_libraries(lightlab PRIVATE $<TARGET_NAME_IF_EXISTS:lightlab_window> lightlab_scene lightlab_image lightlab_gl
+target_link_libraries(lightlab PRIVATE $<TARGET_NAME_IF_EXISTS:lightlab_window> $<$<TARGET_EXISTS:lightlab_window>:PkgConfig::ImGui> $<$<TARGET_EXISTS:lightlab_window>:PkgConfig::GLlib> lightlab_scene lightlab_image lightlab_gl
   lightlab_reference lightlab_compare CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(lightlab PRIVATE
   LIGHTLAB_OIIO_VERSION="${OpenImageIO_VERSION}" LIGHTLAB_TOML_VERSION="${tomlplusplus_VERSION}"

@@ -14,6 +14,8 @@ namespace {
 struct CompareArgs {
   std::string scene, out = "compare", driver = "llvmpipe", size;
   std::vector<std::string> levels;
+  std::string probeIn, probeOut;  // internal: the child process of the probe level
+  bool noSoftpipe = false;
 };
 
 int runCompare(const CompareArgs& a) {
@@ -38,6 +40,9 @@ int runCompare(const CompareArgs& a) {
     return kExitBadInput;
   }
   selectDriver(a.driver);
+  if (!a.probeIn.empty())
+    return runProbeChild(*scene, o.width, o.height, a.driver, a.probeIn, a.probeOut);
+  if (!a.noSoftpipe) o.probeChildExe = selfPath();
   compare::SceneResult c = compareScene(*scene, o);
   c.sceneHash = sceneHash(text);
   std::cout << compare::summary(c);
@@ -61,7 +66,12 @@ Runner addCompare(CLI::App& cmd) {
       "tolerance (docs/tolerance.md), 2 bad input, 3 no GL context.");
   cmd.add_option("scene", a->scene, "scene file or built-in scene name")->required();
   cmd.add_option("-o,--out", a->out, "output directory (DIR/<scene>/…)")->capture_default_str();
-  cmd.add_option("--level", a->levels, "only these levels: raster, raster-float, raster-rgba8");
+  cmd.add_option("--level", a->levels,
+                 "only these levels: raster (raster-float, raster-rgba8), vertex, probe "
+                 "(probe-llvmpipe, probe-softpipe)");
+  cmd.add_flag("--no-softpipe", a->noSoftpipe, "probe level on the chosen driver only");
+  cmd.add_option("--probe-child-in", a->probeIn)->group("");
+  cmd.add_option("--probe-child-out", a->probeOut)->group("");
   cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
       ->capture_default_str();

@@ -22,6 +22,7 @@ struct ConformArgs {
   std::string report = "conform", expected, baseline, junit, driver = "llvmpipe", size;
   std::vector<std::string> levels;
   int threads = 0;
+  bool noSoftpipe = false;
 };
 
 bool readFile(const std::string& path, std::string& text) {
@@ -84,6 +85,7 @@ int runConform(const ConformArgs& a) {
   o.outDir = a.report;
   o.levels = a.levels;
   o.driver = a.driver;
+  if (!a.noSoftpipe) o.probeChildExe = selfPath();
   if (!a.size.empty()) {
     std::string error;
     if (!parseSize(a.size, o.width, o.height, error)) {
@@ -150,7 +152,10 @@ Runner addConform(CLI::App& cmd) {
   cmd.add_option("--expected", a->expected, "JSON list of known GL deviations (DESIGN.md)");
   cmd.add_option("--baseline", a->baseline, "an earlier conform.json: report what changed");
   cmd.add_option("--junit", a->junit, "also write a JUnit XML file");
-  cmd.add_option("--level", a->levels, "only these levels: raster, raster-float, raster-rgba8");
+  cmd.add_option("--level", a->levels,
+                 "only these levels: raster (raster-float, raster-rgba8), vertex, probe "
+                 "(probe-llvmpipe, probe-softpipe)");
+  cmd.add_flag("--no-softpipe", a->noSoftpipe, "probe level on the chosen driver only");
   cmd.add_option("--threads", a->threads, "llvmpipe threads (LP_NUM_THREADS); 0: all cores");
   cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}))

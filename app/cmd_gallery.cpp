@@ -5,6 +5,7 @@
 #include "builtin_scenes.h"
 #include "compare/report.h"
 #include "image/atomic_file.h"
+#include "reference/models.h"
 #include "reference/renderer.h"
 #include "scene/mesh.h"
 #include "scene/prepared.h"
@@ -64,7 +65,7 @@ std::string indexHtml(const std::vector<Entry>& entries, const std::string& rend
       h << " · <a href='" << compare::htmlEscape(s.name) << ".exr'>exr</a> · " << e.triangles
         << " triangles · " << compare::formatMs(e.seconds)
         << (e.byReference ? " · <b>rendered by the reference</b>: GL cannot (per-pixel "
-                            "lighting, or values outside GL's ranges)"
+                            "lighting, values outside GL's ranges, or the lecture's models)"
                           : "");
     h << "<p>" << compare::htmlEscape(s.info.notice) << "</p></figcaption></figure>\n";
   }
@@ -115,7 +116,7 @@ int runGallery(const GalleryArgs& a) {
       const auto start = std::chrono::steady_clock::now();
       const scene::PreparedScene prepared = scene::prepare(s, width, height);
       reference::RenderOptions ro;
-      reference::RenderOutput<float> r8 = reference::render<float>(s, prepared, ro);
+      reference::RenderOutput<float> r8 = reference::renderScene<float>(s, prepared, ro);
       e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (!r8.error.empty()) {
         std::cerr << "lightlab gallery: " << s.name << ": error: reference: " << r8.error << "\n";

@@ -35,9 +35,8 @@ int runChild(const InfoArgs& a) {
 // Runs this program again as `info --child-driver D` and returns its one line.
 std::string askChild(const std::string& backend, const std::string& driver) {
   // popen runs /bin/sh, whose /proc/self/exe is the shell: resolve our own path first.
-  std::error_code ec;
-  const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-  if (ec) return "error\tcannot find this program's path (" + ec.message() + ")";
+  const std::string self = selfPath();
+  if (self.empty()) return "error\tcannot find this program's path";
   const std::string cmd = "'" + self + "' info --child-backend " + backend + " --child-driver " +
                           driver + " 2>/dev/null";
   FILE* pipe = ::popen(cmd.c_str(), "r");

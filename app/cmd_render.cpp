@@ -1,6 +1,7 @@
 // lightlab render SCENE -o FILE: one image; the format follows the extension.
 #include "common.h"
 
+#include "reference/models.h"
 #include "reference/renderer.h"
 #include "scene/prepared.h"
 
@@ -25,7 +26,7 @@ int renderReference(const scene::Scene& scene, const RenderArgs& a, int width, i
   reference::RenderOptions options;
   options.rgba8 = png;
   options.threads = a.threads;
-  reference::RenderOutput<T> out = reference::render<T>(scene, prepared, options);
+  reference::RenderOutput<T> out = reference::renderScene<T>(scene, prepared, options);
   if (!out.error.empty()) {
     std::cerr << "lightlab render: error: reference: " << out.error << "\n";
     return kExitFailed;

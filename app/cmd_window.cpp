@@ -15,9 +15,10 @@ namespace lightlab::app {
 namespace {
 
 struct WindowArgs {
-  std::string scene = "intro-terms", size, screenshot, view = "gl", timing;
+  std::string scene = "intro-terms", size, screenshot, view = "gl", timing, exportStem;
   int frames = 0;
-  bool noUi = false, drag = false, exercise = false, stats = false;
+  bool noUi = false, drag = false, exercise = false, stats = false, keys = false;
+  std::vector<double> hover;
 };
 
 #if LIGHTLAB_HAS_WINDOW
@@ -46,8 +47,9 @@ int runWindowCommand(const WindowArgs& a) {
     }
   }
   if (!a.screenshot.empty() && a.frames <= 0) {
-    std::cerr << "lightlab window: error: --screenshot needs --frames N (the frame it is taken at); "
-                 "interactively, press S\n";
+    std::cerr
+        << "lightlab window: error: --screenshot needs --frames N (the frame it is taken at); "
+           "interactively, press S\n";
     return kExitBadInput;
   }
   if (!a.screenshot.empty() && std::filesystem::path(a.screenshot).extension() != ".png") {
@@ -64,27 +66,38 @@ int runWindowCommand(const WindowArgs& a) {
   options.drag = a.drag;
   options.exercise = a.exercise;
   options.timingLog = a.timing;
+  options.showKeys = a.keys;
+  options.exportStem = a.exportStem;
+  if (!a.exportStem.empty() && a.frames <= 0) {
+    std::cerr << "lightlab window: error: --export needs --frames N; interactively, press E\n";
+    return kExitBadInput;
+  }
+  if (a.hover.size() == 2) {
+    options.hoverX = a.hover[0];
+    options.hoverY = a.hover[1];
+  }
 
   const window::WindowResult r = window::runWindow(options);
   for (const std::string& m : r.messages) std::cerr << "lightlab window: " << m << "\n";
   if (a.stats) {
     const window::WindowReport& s = r.report;
-    nlohmann::json j = {{"scene", options.scene.name},
-                        {"renderer", s.renderer},
-                        {"version", s.version},
-                        {"frames", s.frames},
-                        {"framebuffer", {s.width, s.height}},
-                        {"ui", !a.noUi},
-                        {"frame_ms", {{"mean", s.frameMeanMs}, {"max", s.frameMaxMs}}},
-                        {"idle_frame_ms", {{"mean", s.idleMeanMs}, {"max", s.idleMaxMs}}},
-                        {"busy_frame_ms", {{"mean", s.busyMeanMs}, {"max", s.busyMaxMs}}},
-                        {"gl", {{"renders", s.glRenders}, {"mean_ms", s.glMeanMs}, {"max_ms", s.glMaxMs}}},
-                        {"reference",
-                         {{"renders", s.referenceRenders},
-                          {"mean_ms", s.referenceMeanMs},
-                          {"max_ms", s.referenceMaxMs}}},
-                        {"gl_errors", s.glErrors},
-                        {"iconify_took_effect", s.iconifyTookEffect}};
+    nlohmann::json j = {
+        {"scene", options.scene.name},
+        {"renderer", s.renderer},
+        {"version", s.version},
+        {"frames", s.frames},
+        {"framebuffer", {s.width, s.height}},
+        {"ui", !a.noUi},
+        {"frame_ms", {{"mean", s.frameMeanMs}, {"max", s.frameMaxMs}}},
+        {"idle_frame_ms", {{"mean", s.idleMeanMs}, {"max", s.idleMaxMs}}},
+        {"busy_frame_ms", {{"mean", s.busyMeanMs}, {"max", s.busyMaxMs}}},
+        {"gl", {{"renders", s.glRenders}, {"mean_ms", s.glMeanMs}, {"max_ms", s.glMaxMs}}},
+        {"reference",
+         {{"renders", s.referenceRenders},
+          {"mean_ms", s.referenceMeanMs},
+          {"max_ms", s.referenceMaxMs}}},
+        {"gl_errors", s.glErrors},
+        {"iconify_took_effect", s.iconifyTookEffect}};
     std::cout << j.dump() << "\n";
   }
   switch (r.status) {
@@ -138,6 +151,12 @@ Runner addWindow(CLI::App& cmd) {
   cmd.add_flag("--drag", a->drag, "scripted: drag light 0 a step every frame (measures editing)");
   cmd.add_flag("--exercise", a->exercise,
                "scripted: resize the window down to 1x1 and back, iconify and restore it");
+  cmd.add_option("--hover", a->hover, "scripted figures: the mouse at window position X Y")
+      ->expected(2);
+  cmd.add_flag("--keys", a->keys, "open the key list (as ? does)");
+  cmd.add_option("--export", a->exportStem,
+                 "scripted: after the last frame write STEM.toml (the scene) and STEM.c (its GL "
+                 "calls, as lightlab trace writes them)");
   return [a] { return runWindowCommand(*a); };
 }
 

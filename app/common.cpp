@@ -78,6 +78,12 @@ void selectDriver(const std::string& driver) {
   ::setenv("GALLIUM_DRIVER", driver.c_str(), 1);
 }
 
+std::string selfPath() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : p.string();
+}
+
 std::string sceneHash(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : text) {

@@ -38,6 +38,9 @@ bool parseSize(const std::string& text, int& width, int& height, std::string& er
 // Returns false when a different driver was already selected by the environment.
 void selectDriver(const std::string& driver);
 
+// This program's own path (/proc/self/exe), to start child processes of it.
+std::string selfPath();
+
 // 64-bit FNV-1a of a scene's source, hex: identifies the scene in reports.
 std::string sceneHash(const std::string& text);
 
@@ -73,6 +76,9 @@ Runner addInfo(CLI::App& app);
 Runner addCompare(CLI::App& app);
 Runner addWindow(CLI::App& app);
 Runner addConform(CLI::App& app);
+Runner addStudy(CLI::App& app);
+Runner addInspect(CLI::App& app);
+Runner addStability(CLI::App& app);
 
 }  // namespace lightlab::app
 

@@ -32,6 +32,10 @@ int main(int argc, char** argv) {
       addConform);
   add("window", "the interactive window: the picture and its GL calls, every value live",
       addWindow);
+  add("inspect", "every lighting term at one pixel, in float and long double", addInspect);
+  add("study", "error against run time: renderers, precisions, shading methods", addStudy);
+  add("stability", "the stiff and extreme cases: GL and the reference against __float128",
+      addStability);
   add("check", "validate scene files without any GL", addCheck);
   add("info", "GL renderers found, versions, backends and libraries", addInfo);
 

@@ -221,6 +221,12 @@ class Lighting {
 
   const scene::LightingKey& key() const { return key_; }
   std::size_t lightCount() const { return count_; }
+  // The compiled constants, for kernels that evaluate the same equation over batches
+  // (reference/fast_lighting.h): light i in GL order, side 0 front, 1 back.
+  const CompiledLight<T>& compiledLight(std::size_t i) const { return lights_[i]; }
+  const CompiledSide<T>& compiledSide(int side) const {
+    return sides_[static_cast<std::size_t>(side)];
+  }
 
  private:
   using V3 = lighting_detail::V3<T>;

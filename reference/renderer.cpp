@@ -1,6 +1,7 @@
 #include "reference/renderer.h"
 
 #include "reference/clip.h"
+#include "reference/fast_render.h"
 #include "reference/lighting.h"
 #include "reference/transform.h"
 
@@ -220,9 +221,27 @@ std::uint8_t toUnorm8(T x) {
   return static_cast<std::uint8_t>(std::nearbyint(scaled));
 }
 
+namespace {
+
+// Frees the buffers the caller did not ask for (the scalar path needs them all while it draws).
 template <class T>
-RenderOutput<T> renderWith(const scene::Scene& scene, const scene::PreparedScene& prepared,
-                           const RenderOptions& options, const ShaderFactory<T>& shaders) {
+void dropUnwanted(const RenderBuffers& b, RenderOutput<T>& out) {
+  auto drop = [](auto& v, bool wanted) {
+    if (!wanted) std::decay_t<decltype(v)>().swap(v);
+  };
+  drop(out.colorT, b.colorT);
+  drop(out.object, b.object);
+  drop(out.triangle, b.triangle);
+  drop(out.frontFacing, b.frontFacing);
+  drop(out.depth, b.depth);
+  drop(out.eyePosition, b.surface);
+  drop(out.eyeNormal, b.surface);
+}
+
+// The scalar path (RenderPath::Scalar).
+template <class T>
+RenderOutput<T> renderScalar(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                             const RenderOptions& options, const ShaderFactory<T>& shaders) {
   RenderOutput<T> out;
   out.width = prepared.width;
   out.height = prepared.height;
@@ -344,30 +363,83 @@ RenderOutput<T> renderWith(const scene::Scene& scene, const scene::PreparedScene
       }
     }
   }
+  dropUnwanted(options.buffers, out);
   return out;
 }
 
+// GL's equation, built once per object (the light × material products, the CPU constants).
 template <class T>
-RenderOutput<T> render(const scene::Scene& scene, const scene::PreparedScene& prepared,
-                       const RenderOptions& options) {
-  std::vector<std::shared_ptr<const Lighting<T>>> lighting;
+std::string buildLighting(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                          std::vector<std::shared_ptr<const Lighting<T>>>& lighting) {
+  lighting.clear();
   lighting.reserve(prepared.objects.size());
   try {
     for (std::size_t o = 0; o < prepared.objects.size() && o < scene.objects.size(); ++o)
       lighting.push_back(std::make_shared<const Lighting<T>>(makeSetup<T>(scene, prepared, o)));
   } catch (const std::exception& e) {
-    RenderOutput<T> out;
-    out.error = std::string("the lighting refused the scene: ") + e.what();
-    return out;
+    return std::string("the lighting refused the scene: ") + e.what();
   }
-  const ShaderFactory<T> shaders = [&lighting](std::size_t o) -> PointShader<T> {
+  return {};
+}
+
+template <class T>
+ShaderFactory<T> shadersOf(const std::vector<std::shared_ptr<const Lighting<T>>>& lighting) {
+  return [&lighting](std::size_t o) -> PointShader<T> {
     std::shared_ptr<const Lighting<T>> l = lighting.at(o);
     return [l](const glm::vec<4, T>& p, const glm::vec<3, T>& n, bool back) {
       const LitColor<T> c = l->shade(p, n, back);
       return ShadedColor<T>{c.primary, c.secondary};
     };
   };
-  return renderWith<T>(scene, prepared, options, shaders);
+}
+
+}  // namespace
+
+template <class T>
+void renderWithInto(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                    const RenderOptions& options, const ShaderFactory<T>& shaders,
+                    RenderOutput<T>& out) {
+  if (options.path == RenderPath::Scalar) {
+    out = renderScalar<T>(scene, prepared, options, shaders);
+    return;
+  }
+  FastLighting<T> lighting;
+  lighting.shaders = &shaders;
+  renderFastInto<T>(scene, prepared, options, lighting, out);
+}
+
+template <class T>
+RenderOutput<T> renderWith(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                           const RenderOptions& options, const ShaderFactory<T>& shaders) {
+  RenderOutput<T> out;
+  renderWithInto<T>(scene, prepared, options, shaders, out);
+  return out;
+}
+
+template <class T>
+void renderInto(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                const RenderOptions& options, RenderOutput<T>& out) {
+  std::vector<std::shared_ptr<const Lighting<T>>> lighting;
+  if (std::string error = buildLighting<T>(scene, prepared, lighting); !error.empty()) {
+    out = RenderOutput<T>();
+    out.error = std::move(error);
+    return;
+  }
+  if (options.path == RenderPath::Scalar) {
+    out = renderScalar<T>(scene, prepared, options, shadersOf<T>(lighting));
+    return;
+  }
+  FastLighting<T> fast;
+  fast.equations = &lighting;
+  renderFastInto<T>(scene, prepared, options, fast, out);
+}
+
+template <class T>
+RenderOutput<T> render(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                       const RenderOptions& options) {
+  RenderOutput<T> out;
+  renderInto<T>(scene, prepared, options, out);
+  return out;
 }
 
 template RenderOutput<float> render<float>(const scene::Scene&, const scene::PreparedScene&,
@@ -378,10 +450,14 @@ template RenderOutput<long double> render<long double>(const scene::Scene&,
                                                        const scene::PreparedScene&,
                                                        const RenderOptions&);
 
-#define LIGHTLAB_INSTANTIATE(T)                                                            \
-  template std::uint8_t toUnorm8<T>(T);                                                    \
-  template RenderOutput<T> renderWith<T>(const scene::Scene&, const scene::PreparedScene&, \
-                                         const RenderOptions&, const ShaderFactory<T>&);
+#define LIGHTLAB_INSTANTIATE(T)                                                              \
+  template std::uint8_t toUnorm8<T>(T);                                                      \
+  template RenderOutput<T> renderWith<T>(const scene::Scene&, const scene::PreparedScene&,   \
+                                         const RenderOptions&, const ShaderFactory<T>&);     \
+  template void renderInto<T>(const scene::Scene&, const scene::PreparedScene&,              \
+                              const RenderOptions&, RenderOutput<T>&);                       \
+  template void renderWithInto<T>(const scene::Scene&, const scene::PreparedScene&,          \
+                                  const RenderOptions&, const ShaderFactory<T>&, RenderOutput<T>&);
 LIGHTLAB_INSTANTIATE(float)
 LIGHTLAB_INSTANTIATE(double)
 LIGHTLAB_INSTANTIATE(long double)

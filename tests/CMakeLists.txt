@@ -11,6 +11,9 @@ if(LIGHTLAB_TESTS)
   add_subdirectory(browser)
 endif()
 add_subdirectory(fuzz)
+if(LIGHTLAB_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(LIGHTLAB_SANITIZE)
   # Every test of this build runs with these options: ctest reads this file before it starts

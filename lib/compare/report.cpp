@@ -84,6 +84,7 @@ nlohmann::json toJson(const SceneResult& r) {
           {"explained", r.explained()},
           {"error", r.error},
           {"coverage_mismatches", r.coverageMismatches},
+          {"probe_spread_llvmpipe_softpipe", r.probeSpread},
           {"levels", levels},
           {"provenance", r.provenance.fields}};
 }
@@ -98,7 +99,9 @@ std::string summary(const SceneResult& r) {
     << (r.pass()        ? "PASS"
         : r.explained() ? "FAIL (expected)"
                         : "FAIL")
-    << "  (coverage mismatches: " << r.coverageMismatches << ")\n";
+    << "  (coverage mismatches: " << r.coverageMismatches;
+  if (r.probeSpread >= 0) s << "; probe spread llvmpipe–softpipe: " << r.probeSpread;
+  s << ")\n";
   for (const auto& l : r.levels) {
     const auto& m = l.comparison.interior;
     char line[512];

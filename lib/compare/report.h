@@ -30,8 +30,9 @@ struct SceneResult {
   std::string scene, title, notice, sceneHash;
   std::vector<LevelResult> levels;
   std::size_t coverageMismatches = 0;
-  std::string error;  // why the comparison could not run
-  int exitCode = 0;   // 0 pass, 1 fail, 2/3 as DESIGN.md
+  double probeSpread = -1;  // max |llvmpipe − softpipe| over the probes; < 0: not measured
+  std::string error;        // why the comparison could not run
+  int exitCode = 0;         // 0 pass, 1 fail, 2/3 as DESIGN.md
   Provenance provenance;
   bool pass() const;       // every level passed
   bool explained() const;  // every failing level is explained by a known deviation

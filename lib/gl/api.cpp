@@ -18,8 +18,11 @@ std::string loadApi(Api& api, const ProcLoader& load, bool requireExt) {
   if (api.name == nullptr && requireExt) note(#name);
   LIGHTLAB_GL_CORE_ENTRY_POINTS(LIGHTLAB_GL_LOAD_CORE)
   LIGHTLAB_GL_EXT_ENTRY_POINTS(LIGHTLAB_GL_LOAD_EXT)
+#define LIGHTLAB_GL_LOAD_OPTIONAL(name, type) api.name = reinterpret_cast<type>(load(#name));
+  LIGHTLAB_GL_OPTIONAL_ENTRY_POINTS(LIGHTLAB_GL_LOAD_OPTIONAL)
 #undef LIGHTLAB_GL_LOAD_CORE
 #undef LIGHTLAB_GL_LOAD_EXT
+#undef LIGHTLAB_GL_LOAD_OPTIONAL
   return missing.empty() ? std::string() : "GL entry points not found: " + missing;
 }
 
@@ -72,9 +75,6 @@ std::string enumName(GLenum value) {
     LIGHTLAB_GL_ENUM(GL_VERTEX_ARRAY)
     LIGHTLAB_GL_ENUM(GL_NORMAL_ARRAY)
     LIGHTLAB_GL_ENUM(GL_COLOR_ARRAY)
-    LIGHTLAB_GL_ENUM(GL_ARRAY_BUFFER)
-    LIGHTLAB_GL_ENUM(GL_ELEMENT_ARRAY_BUFFER)
-    LIGHTLAB_GL_ENUM(GL_STATIC_DRAW)
     LIGHTLAB_GL_ENUM(GL_FLOAT)
     LIGHTLAB_GL_ENUM(GL_UNSIGNED_INT)
     LIGHTLAB_GL_ENUM(GL_UNSIGNED_BYTE)

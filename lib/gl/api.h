@@ -1,5 +1,5 @@
 // The GL entry points lightlab uses, as a table of function pointers filled by the active
-// backend (OSMesaGetProcAddress, later eglGetProcAddress / glfwGetProcAddress).
+// backend (OSMesaGetProcAddress, eglGetProcAddress, glfwGetProcAddress for the window).
 //
 // Internal to lib/gl: the only header that includes GL headers. lightlab never calls gl*
 // directly: a binary that links both libGL (GLVND) and libOSMesa resolves gl* to whichever
@@ -70,8 +70,7 @@ namespace lightlab::gl {
   X(glFlush)                             \
   X(glFinish)
 
-// Entry points beyond GL 1.1 (framebuffer objects for the EGL backend, buffer objects for
-// meshes kept in GL): typed by <GL/glext.h>.
+// Entry points beyond GL 1.1 (framebuffer objects, for the EGL backend): typed by <GL/glext.h>.
 #define LIGHTLAB_GL_EXT_ENTRY_POINTS(X)                          \
   X(glGenFramebuffers, PFNGLGENFRAMEBUFFERSPROC)                 \
   X(glDeleteFramebuffers, PFNGLDELETEFRAMEBUFFERSPROC)           \
@@ -81,18 +80,18 @@ namespace lightlab::gl {
   X(glGenRenderbuffers, PFNGLGENRENDERBUFFERSPROC)               \
   X(glDeleteRenderbuffers, PFNGLDELETERENDERBUFFERSPROC)         \
   X(glBindRenderbuffer, PFNGLBINDRENDERBUFFERPROC)               \
-  X(glRenderbufferStorage, PFNGLRENDERBUFFERSTORAGEPROC)       \
-  X(glGenBuffers, PFNGLGENBUFFERSPROC)                           \
-  X(glDeleteBuffers, PFNGLDELETEBUFFERSPROC)                     \
-  X(glBindBuffer, PFNGLBINDBUFFERPROC)                           \
-  X(glBufferData, PFNGLBUFFERDATAPROC)                           \
-  X(glClipControl, PFNGLCLIPCONTROLPROC)
+  X(glRenderbufferStorage, PFNGLRENDERBUFFERSTORAGEPROC)
+
+// Entry points used where the context has them, never required (null when the loader has
+// none): glClipControl (GL 4.5, GL_ARB_clip_control), the EGL backend's orientation.
+#define LIGHTLAB_GL_OPTIONAL_ENTRY_POINTS(X) X(glClipControl, PFNGLCLIPCONTROLPROC)
 
 struct Api {
 #define LIGHTLAB_GL_DECLARE_CORE(name) decltype(&::name) name = nullptr;
 #define LIGHTLAB_GL_DECLARE_EXT(name, type) type name = nullptr;
   LIGHTLAB_GL_CORE_ENTRY_POINTS(LIGHTLAB_GL_DECLARE_CORE)
   LIGHTLAB_GL_EXT_ENTRY_POINTS(LIGHTLAB_GL_DECLARE_EXT)
+  LIGHTLAB_GL_OPTIONAL_ENTRY_POINTS(LIGHTLAB_GL_DECLARE_EXT)
 #undef LIGHTLAB_GL_DECLARE_CORE
 #undef LIGHTLAB_GL_DECLARE_EXT
 };

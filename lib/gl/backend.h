@@ -7,8 +7,8 @@
 
 namespace lightlab::gl {
 
-struct Api;          // the entry-point table (api.h, inside lib/gl)
-struct DriverState;  // what the Driver last left in the context (driver.cpp)
+struct Api;           // the entry-point table (api.h, inside lib/gl)
+struct DriverState;   // what the Driver last left in the context (driver.cpp)
 class DriverSession;  // the Driver's state code, shared by every level (driver_session.h)
 
 enum class PixelFormat { RGBA32F, RGBA8 };

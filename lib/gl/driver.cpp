@@ -210,8 +210,9 @@ void Gl::drawTriangles(const std::uint32_t* indices, std::size_t count, const st
 }
 void Gl::drawPoints(GLint first, GLsizei count) {
   // GL_POINTS is 0, which enumName leaves ambiguous: named here.
-  issue({"glDrawArrays", {EnumArg{GL_POINTS, "GL_POINTS"}, std::int64_t(first), std::int64_t(count)}},
-        [&] { api_.glDrawArrays(GL_POINTS, first, count); });
+  issue(
+      {"glDrawArrays", {EnumArg{GL_POINTS, "GL_POINTS"}, std::int64_t(first), std::int64_t(count)}},
+      [&] { api_.glDrawArrays(GL_POINTS, first, count); });
 }
 void Gl::passThrough(float token) {
   issue({"glPassThrough", {double(token)}}, [&] { api_.glPassThrough(token); });
@@ -516,8 +517,8 @@ void DriverSession::objectState(std::size_t k, bool backAsFront) {
       {GL_SPECULAR, &scene::Material::specular},
       {GL_EMISSION, &scene::Material::emission}};
   for (const auto& [pname, member] : colours) {
-    setMaterialParameter(s.front.*member, s.back.*member, front.*member, back.*member,
-                         backMatters, [&](GLenum face, const glm::vec4& v) {
+    setMaterialParameter(s.front.*member, s.back.*member, front.*member, back.*member, backMatters,
+                         [&](GLenum face, const glm::vec4& v) {
                            gl_.materialfv(face, pname, v);
                            return gl_.ok();
                          });

@@ -219,11 +219,9 @@ class EglBackend final : public Backend {
     api_.glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
     api_.glGenRenderbuffers(1, &colour_);
     api_.glBindRenderbuffer(GL_RENDERBUFFER, colour_);
-    api_.glRenderbufferStorage(GL_RENDERBUFFER,
-                               format_ == PixelFormat::RGBA32F ? GL_RGBA32F : GL_RGBA8, width_,
-                               height_);
-    api_.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                                   colour_);
+    api_.glRenderbufferStorage(
+        GL_RENDERBUFFER, format_ == PixelFormat::RGBA32F ? GL_RGBA32F : GL_RGBA8, width_, height_);
+    api_.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
     api_.glGenRenderbuffers(1, &depth_);
     api_.glBindRenderbuffer(GL_RENDERBUFFER, depth_);
     api_.glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width_, height_);
@@ -250,14 +248,16 @@ class EglBackend final : public Backend {
   // GL_ARB_clip_control is core in GL 4.5 (llvmpipe); softpipe's 3.3 context lists it.
   bool hasClipControl() const {
     const std::string version = info_.version;
-    const bool gl45 = version.size() >= 3 && (version[0] > '4' || (version[0] == '4' && version[2] >= '5'));
+    const bool gl45 =
+        version.size() >= 3 && (version[0] > '4' || (version[0] == '4' && version[2] >= '5'));
     const GLubyte* extensions = api_.glGetString(GL_EXTENSIONS);
     return gl45 || hasExtension(reinterpret_cast<const char*>(extensions), "GL_ARB_clip_control");
   }
 
   std::string orient() {
     if (orientation_ == EglOrientation::Auto)
-      orientation_ = hasClipControl() ? EglOrientation::ClipControl : EglOrientation::FlipProjection;
+      orientation_ =
+          hasClipControl() ? EglOrientation::ClipControl : EglOrientation::FlipProjection;
     if (orientation_ != EglOrientation::ClipControl) return {};
     if (!hasClipControl() || api_.glClipControl == nullptr)
       return "EglOrientation::ClipControl asked for, but " + info_.renderer + " (" + info_.version +
@@ -296,15 +296,16 @@ EglInfo queryEgl() {
   EglInfo info;
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (client == nullptr) {
-    info.error = "no EGL client extensions (EGL_EXT_client_extensions): " +
-                 eglErrorName(eglGetError());
+    info.error =
+        "no EGL client extensions (EGL_EXT_client_extensions): " + eglErrorName(eglGetError());
     return info;
   }
   info.clientExtensions = client;
   std::istringstream words(client);
   std::string word;
   while (words >> word)
-    if (word.find("_platform_") != std::string::npos && word.find("_platform_base") == std::string::npos)
+    if (word.find("_platform_") != std::string::npos &&
+        word.find("_platform_base") == std::string::npos)
       info.platforms.push_back(word);
   const EglEntryPoints p = eglEntryPoints();
   if (p.queryDevices == nullptr || p.queryDeviceString == nullptr) {
@@ -346,7 +347,8 @@ BackendResult createEglBackend(const BackendOptions& options) {
       return {nullptr, "EGL device " + std::to_string(options.eglDevice) + " does not exist (" +
                            std::to_string(devices.size()) + " found; `lightlab info` lists them)"};
     const EGLDeviceEXT device = devices[std::size_t(options.eglDevice)];
-    software = hasExtension(p.queryDeviceString(device, EGL_EXTENSIONS), "EGL_MESA_device_software");
+    software =
+        hasExtension(p.queryDeviceString(device, EGL_EXTENSIONS), "EGL_MESA_device_software");
     display = p.getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, device, nullptr);
   }
   if (display == EGL_NO_DISPLAY) return {nullptr, eglFailure("eglGetPlatformDisplayEXT")};

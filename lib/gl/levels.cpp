@@ -7,7 +7,6 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <numeric>
 
 namespace lightlab::gl {
@@ -20,14 +19,15 @@ constexpr std::size_t kMaxFeedbackVertices = std::size_t(1) << 24;
 constexpr std::size_t kFeedbackFloatsPerVertex = 2 + 1 + 3 + 4;
 constexpr std::size_t kFeedbackChunk = 1 << 16;
 
-bool isSoftpipe(const Backend& backend) { return backend.info().renderer.rfind("softpipe", 0) == 0; }
+bool isSoftpipe(const Backend& backend) {
+  return backend.info().renderer.rfind("softpipe", 0) == 0;
+}
 
 // Reads one feedback round: pass-through tokens carry the vertex index, each followed by the
 // point's GL_3D_COLOR data unless the point was clipped. Returns an error, empty when the
 // buffer has the expected shape.
-std::string parseFeedback(const float* data, std::size_t size, std::size_t first,
-                          std::size_t count, float flipHeight,
-                          std::vector<FeedbackVertex>& vertices) {
+std::string parseFeedback(const float* data, std::size_t size, std::size_t first, std::size_t count,
+                          float flipHeight, std::vector<FeedbackVertex>& vertices) {
   std::size_t at = 0;
   std::size_t current = SIZE_MAX;  // vertex of the last pass-through, SIZE_MAX: none yet
   while (at < size) {
@@ -72,8 +72,8 @@ FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
   if (!session.begin(scene, prepared)) return result;
   for (std::size_t k = 0; k < prepared.objects.size(); ++k) {
     if (prepared.objects[k].mesh->positions.size() > kMaxFeedbackVertices) {
-      result.error = "objects[" + std::to_string(k) + "]: " +
-                     std::to_string(prepared.objects[k].mesh->positions.size()) +
+      result.error = "objects[" + std::to_string(k) +
+                     "]: " + std::to_string(prepared.objects[k].mesh->positions.size()) +
                      " vertices, feedback indexes at most 2^24 (a float pass-through token)";
       return result;
     }
@@ -128,9 +128,8 @@ FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
         result.error = "feedback buffer overflow (" + std::to_string(buffer.size()) + " floats)";
         break;
       }
-      const std::string parsed =
-          parseFeedback(buffer.data(), std::size_t(written), first, count, flipHeight,
-                        object.vertices);
+      const std::string parsed = parseFeedback(buffer.data(), std::size_t(written), first, count,
+                                               flipHeight, object.vertices);
       if (!parsed.empty()) {
         result.error = "objects[" + std::to_string(k) + "]: " + parsed;
         break;
@@ -159,10 +158,9 @@ ProbeResult probePoints(Backend& backend, const scene::Scene& scene,
   const int width = backend.width(), height = backend.height();
   if (objectIndices.size() != n || eyeNormals.size() != n || pixels.size() != n ||
       (!backFacing.empty() && backFacing.size() != n)) {
-    result.error = "probe arrays disagree: " + std::to_string(objectIndices.size()) +
-                   " objects, " + std::to_string(n) + " positions, " +
-                   std::to_string(eyeNormals.size()) + " normals, " +
-                   std::to_string(pixels.size()) + " pixels, " +
+    result.error = "probe arrays disagree: " + std::to_string(objectIndices.size()) + " objects, " +
+                   std::to_string(n) + " positions, " + std::to_string(eyeNormals.size()) +
+                   " normals, " + std::to_string(pixels.size()) + " pixels, " +
                    std::to_string(backFacing.size()) + " facings";
     return result;
   }
@@ -195,8 +193,9 @@ ProbeResult probePoints(Backend& backend, const scene::Scene& scene,
   };
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return groupOf(a) < groupOf(b); });
+  const auto byGroup = [&](std::uint32_t a, std::uint32_t b) { return groupOf(a) < groupOf(b); };
+  if (!std::is_sorted(order.begin(), order.end(), byGroup))
+    std::stable_sort(order.begin(), order.end(), byGroup);
   std::vector<float> positions(3 * n), normals(3 * n);
   std::vector<std::uint8_t> ids(4 * n);
   for (std::size_t j = 0; j < n; ++j) {
@@ -249,17 +248,10 @@ ProbeResult probePoints(Backend& backend, const scene::Scene& scene,
   gl.drawPoints(0, GLsizei(n));
   session.finish();
   if (!session.ok()) return result;
+  // A float buffer holds b / 255 as GL converted the normalized byte; readPixels8 rounds it
+  // back to b (any conversion error is far below half of 1/255).
   std::vector<std::uint8_t> bytes(std::size_t(width) * std::size_t(height) * 4);
-  if (backend.format() == PixelFormat::RGBA8) {
-    backend.readPixels8(bytes.data());
-  } else {
-    // A float buffer holds b / 255 as GL converted the normalized byte: rounding recovers b
-    // (any conversion error is far below half of 1/255).
-    std::vector<float> rgba(bytes.size());
-    backend.readPixels(rgba.data());
-    for (std::size_t i = 0; i < rgba.size(); ++i)
-      bytes[i] = std::uint8_t(std::lrint(std::clamp(rgba[i], 0.0f, 1.0f) * 255.0f));
-  }
+  backend.readPixels8(bytes.data());
   result.landedAt.assign(n, glm::ivec2(-1, -1));
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {

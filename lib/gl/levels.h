@@ -28,8 +28,9 @@ namespace lightlab::gl {
 struct FeedbackVertex {
   bool present = false;  // false: clipped (GL's feedback held nothing after its pass-through)
   // Window coordinates as GL_3D_COLOR returns them: x, y in GL's convention (origin at the
-  // bottom left, y up, whatever the buffer's orientation: Mesa converts for a y-down buffer), z
-  // in the depth range [0, 1]. Raw floats.
+  // bottom left, y up, whatever the buffer's orientation: Mesa converts OSMesa's y-down buffer
+  // as height − y, and so does feedbackVertexColors under glClipControl(GL_UPPER_LEFT), the EGL
+  // backend's, which gives OSMesa's floats bit for bit), z in the depth range [0, 1]. Raw floats.
   glm::vec3 window{0.0f};
   // The lit front colour as GL_3D_COLOR returns it: raw floats, clamped to [0, 1] (vertex colour
   // clamping is on by default). The primary colour only: with separate specular the secondary
@@ -105,13 +106,10 @@ struct ProbeResult {
 // pass draws every probe again, unlit, with its index as an RGBA8 colour (index + 1 in the
 // four bytes), and the buffer read back says which probe each pixel holds; a probe found
 // elsewhere or nowhere is a miss (landed, landedAt, misses).
-ProbeResult probePoints(Backend& backend, const scene::Scene& scene,
-                        const scene::PreparedScene& prepared,
-                        const std::vector<std::uint32_t>& objectIndices,
-                        const std::vector<glm::vec3>& eyePositions,
-                        const std::vector<glm::vec3>& eyeNormals,
-                        const std::vector<glm::ivec2>& pixels,
-                        const std::vector<std::uint8_t>& backFacing = {},
-                        const DrawOptions& options = {false});
+ProbeResult probePoints(
+    Backend& backend, const scene::Scene& scene, const scene::PreparedScene& prepared,
+    const std::vector<std::uint32_t>& objectIndices, const std::vector<glm::vec3>& eyePositions,
+    const std::vector<glm::vec3>& eyeNormals, const std::vector<glm::ivec2>& pixels,
+    const std::vector<std::uint8_t>& backFacing = {}, const DrawOptions& options = {false});
 
 }  // namespace lightlab::gl

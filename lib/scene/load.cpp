@@ -129,23 +129,25 @@ const std::vector<std::string_view> kCameraKeys = {"projection", "eye",   "cente
                                                    "fov_y",      "ortho", "near",   "far"};
 const std::vector<std::string_view> kModelKeys = {"ambient", "local_viewer", "two_side",
                                                   "color_control"};
-const std::vector<std::string_view> kRenderKeys = {"shade", "normalize", "target"};
-const std::vector<std::string_view> kLightKeys = {"position",      "space",       "ambient",
-                                                  "diffuse",       "specular",    "spot_direction",
-                                                  "spot_exponent", "spot_cutoff", "attenuation"};
+const std::vector<std::string_view> kRenderKeys = {"shade", "normalize", "target", "specular_model",
+                                                   "attenuation_model"};
+const std::vector<std::string_view> kLightKeys = {
+    "position",       "space",         "ambient",     "diffuse",     "specular",
+    "spot_direction", "spot_exponent", "spot_cutoff", "attenuation", "attenuation_model",
+    "spot_model"};
 const std::vector<std::string_view> kMaterialKeys = {"ambient", "diffuse", "specular", "emission",
                                                      "shininess"};
 const std::vector<std::string_view> kTessellationKeys = {
     "slices", "stacks", "sides", "rings", "inner_radius", "outer_radius", "divisions", "capped"};
 const std::vector<std::string_view> kObjectKeys = {
-    "mesh",         "slices",       "stacks",    "sides",         "rings",
-    "inner_radius", "outer_radius", "divisions", "capped",        "translate",
-    "rotate",       "scale",        "material",  "back_material", "lights"};
+    "mesh",         "slices",        "stacks", "sides",          "rings",     "inner_radius",
+    "outer_radius", "divisions",     "capped", "translate",      "rotate",    "scale",
+    "material",     "back_material", "lights", "specular_model", "roughness", "refractive_index"};
 const std::vector<std::string_view> kGridOwnKeys = {"rows", "columns", "spacing", "center"};
 // What may vary along a grid's rows or columns, one entry per row / column.
 const std::vector<std::string_view> kGridAxisKeys = {
-    "count",  "ambient", "diffuse", "specular", "emission", "shininess",
-    "slices", "stacks",  "sides",   "rings",    "divisions"};
+    "count",  "ambient", "diffuse", "specular",  "emission",       "shininess", "slices",
+    "stacks", "sides",   "rings",   "divisions", "specular_model", "roughness", "refractive_index"};
 
 std::vector<std::string_view> gridKeys() {
   std::vector<std::string_view> keys;
@@ -225,6 +227,63 @@ glm::vec4* colourField(Material& m, std::string_view key) {
 }
 
 const char* kGlRule = "GL 2.1 §2.14.1";
+
+// ---------------------------------------------------------------------------------------------
+// The lecture's models beyond GL (reference/models.h): their names in files and what GL lacks.
+
+const std::initializer_list<std::pair<std::string_view, SpecularModel>> kSpecularModels = {
+    {"blinn", SpecularModel::Blinn},
+    {"phong", SpecularModel::Phong},
+    {"torrance-sparrow", SpecularModel::TorranceSparrow}};
+const std::initializer_list<std::pair<std::string_view, AttenuationModel>> kAttenuationModels = {
+    {"gl", AttenuationModel::GL},
+    {"inverse-square", AttenuationModel::InverseSquare},
+    {"clamped", AttenuationModel::Clamped},
+    {"observer", AttenuationModel::Observer}};
+const std::initializer_list<std::pair<std::string_view, SpotModel>> kSpotModels = {
+    {"gl", SpotModel::GL}, {"warn", SpotModel::Warn}};
+
+template <typename E>
+std::string modelName(std::initializer_list<std::pair<std::string_view, E>> names, E value) {
+  for (const auto& [name, v] : names)
+    if (v == value) return std::string(name);
+  return "?";
+}
+
+// Why GL cannot evaluate a model, and what GL gives instead where it can approximate it.
+std::string specularLack(SpecularModel m) {
+  switch (m) {
+    case SpecularModel::Phong:
+      return "the lecture's Phong term cos^n(R, V); GL's specular term is Blinn's (N·H)^n only (" +
+             std::string(kGlRule) +
+             "); (N·H)^(4n) approximates it when the light is near the viewer";
+    case SpecularModel::TorranceSparrow:
+      return "the Torrance–Sparrow term (roughness, Fresnel, masking); GL's specular term is "
+             "Blinn's (N·H)^n only (" +
+             std::string(kGlRule) + "); n ≈ 2/m² − 4 matches its highlight at normal incidence";
+    case SpecularModel::Blinn:
+      break;
+  }
+  return "";
+}
+std::string attenuationLack(AttenuationModel m) {
+  switch (m) {
+    case AttenuationModel::InverseSquare:
+      return "the lecture's 1/d²; GL evaluates only 1/(k0 + k1·d + k2·d²) (eq. 2.4, " +
+             std::string(kGlRule) + "), which gives the same with attenuation = [0, 0, 1]";
+    case AttenuationModel::Clamped:
+      return "the lecture's min(1/(c1 + c2·d + c3·d²), 1); GL's 1/(k0 + k1·d + k2·d²) has no min "
+             "(eq. 2.4, " +
+             std::string(kGlRule) + "): the same wherever k0 + k1·d + k2·d² ≥ 1";
+    case AttenuationModel::Observer:
+      return "the lecture's 1/(d0 + d), d0 the distance to the observer; GL has no per-point d0 "
+             "(eq. 2.4, " +
+             std::string(kGlRule) + "): attenuation = [d0, 1, 0] with a fixed d0 approximates it";
+    case AttenuationModel::GL:
+      break;
+  }
+  return "";
+}
 
 // ---------------------------------------------------------------------------------------------
 // The loader: one per file; collects every diagnostic it can.
@@ -516,6 +575,25 @@ class Loader {
     }
   }
 
+  // A model GL lacks (`lack` says why; empty: GL has it) needs target = "reference".
+  void requireReference(const toml::node& node, const std::string& path, Target target,
+                        const std::string& value, const std::string& lack) {
+    if (target == Target::GL && !lack.empty()) {
+      error(node, path, "\"" + value + "\" is " + lack + " (target = \"reference\" allows it)");
+    }
+  }
+
+  // roughness > 0, refractive_index > 1 (torrance-sparrow's parameters; docs/models.md).
+  void checkSurfaceParameter(const toml::node& node, const std::string& path, std::string_view key,
+                             float v) {
+    if (key == "roughness" && !(v > 0.0f)) {
+      error(node, path, "roughness " + number(v) + " must be > 0 (Beckmann's RMS slope m)");
+    } else if (key == "refractive_index" && !(v > 1.0f)) {
+      error(node, path,
+            "refractive_index " + number(v) + " must be > 1 (Fresnel's η of a dielectric)");
+    }
+  }
+
   // --- sections ---
   void readInfo(const toml::table& t, SceneInfo& info);
   void readImage(const toml::table& t, ImageSettings& image);
@@ -523,6 +601,7 @@ class Loader {
   void readModel(const toml::table& t, LightModel& model);
   void readRender(const toml::table& t, RenderSettings& render);
   void readLight(const toml::table& t, const std::string& path, Light& light);
+  void readLightModels(const toml::table& t, const std::string& path, Light& light);
   void readMaterial(const toml::table& t, const std::string& path, Material& material);
   bool readObjectKeys(const toml::table& t, const std::string& path, Object& object);
   void readLightList(const toml::node& node, const std::string& path, Object& object);
@@ -541,6 +620,7 @@ class Loader {
   std::vector<std::string> lines_;
   std::vector<Diagnostic> diagnostics_;
   Target target_ = Target::GL;
+  RenderSettings render_;  // [render]: the model defaults lights and objects inherit
   std::size_t lightCount_ = 0;
   long long triangles_ = 0;  // drawn so far, over all objects
   bool objectsReported_ = false;
@@ -551,6 +631,7 @@ void Loader::read(const toml::table& root, Scene& scene) {
   // [render] first: its target decides which of GL's ranges apply to the rest.
   if (const toml::table* t = table(root, "render", "")) readRender(*t, scene.render);
   target_ = scene.render.target;
+  render_ = scene.render;
   if (const toml::table* t = table(root, "scene", "")) readInfo(*t, scene.info);
   if (const toml::table* t = table(root, "image", "")) readImage(*t, scene.image);
   if (const toml::table* t = table(root, "camera", "")) readCamera(*t, scene.camera);
@@ -727,6 +808,19 @@ void Loader::readRender(const toml::table& t, RenderSettings& render) {
                        render.normalize);
   readEnum<Target>(t, "target", "render", {{"gl", Target::GL}, {"reference", Target::Reference}},
                    render.target);
+  // The scene-wide model defaults; a value GL lacks needs target = "reference".
+  if (const toml::node* node = readEnum<SpecularModel>(t, "specular_model", "render",
+                                                       kSpecularModels, render.specularModel)) {
+    requireReference(*node, "render.specular_model", render.target,
+                     modelName(kSpecularModels, render.specularModel),
+                     specularLack(render.specularModel));
+  }
+  if (const toml::node* node = readEnum<AttenuationModel>(
+          t, "attenuation_model", "render", kAttenuationModels, render.attenuationModel)) {
+    requireReference(*node, "render.attenuation_model", render.target,
+                     modelName(kAttenuationModels, render.attenuationModel),
+                     attenuationLack(render.attenuationModel));
+  }
 }
 
 void Loader::readLight(const toml::table& t, const std::string& path, Light& light) {
@@ -780,6 +874,52 @@ void Loader::readLight(const toml::table& t, const std::string& path, Light& lig
     if (!negative && light.attenuation == glm::vec3(0.0f) && !light.isDirectional()) {
       error(*node, child(path, "attenuation"),
             "attenuation (0, 0, 0) divides by zero for a positional light");
+    }
+  }
+  readLightModels(t, path, light);
+}
+
+// attenuation_model and spot_model (reference/models.h), once the light's other keys are read.
+void Loader::readLightModels(const toml::table& t, const std::string& path, Light& light) {
+  AttenuationModel model = AttenuationModel::GL;
+  if (const toml::node* node =
+          readEnum<AttenuationModel>(t, "attenuation_model", path, kAttenuationModels, model)) {
+    const std::string p = child(path, "attenuation_model");
+    const std::string name = modelName(kAttenuationModels, model);
+    if (light.isDirectional() && model != AttenuationModel::GL) {
+      error(*node, p,
+            "attenuation_model \"" + name +
+                "\" needs a positional light (w != 0): a directional light has no distance (its "
+                "attenuation is 1, " +
+                kGlRule + ")");
+    } else {
+      light.attenuationModel = model;
+      requireReference(*node, p, target_, name, attenuationLack(model));
+    }
+  }
+  const AttenuationModel resolved = light.isDirectional()
+                                        ? AttenuationModel::GL
+                                        : light.attenuationModel.value_or(render_.attenuationModel);
+  if (const toml::node* node = t.get("attenuation");
+      node &&
+      (resolved == AttenuationModel::InverseSquare || resolved == AttenuationModel::Observer)) {
+    error(*node, child(path, "attenuation"),
+          "the coefficients are not used by attenuation_model \"" +
+              modelName(kAttenuationModels, resolved) + "\"" +
+              (light.attenuationModel ? "" : " (from [render])") +
+              (resolved == AttenuationModel::InverseSquare ? " (1/d²)" : " (1/(d0 + d))"));
+  }
+  if (const toml::node* node =
+          readEnum<SpotModel>(t, "spot_model", path, kSpotModels, light.spotModel)) {
+    // Warn's factor is GL's spot factor (docs/models.md), but for a cutoff of 180, where GL
+    // ignores the exponent.
+    if (light.spotModel == SpotModel::Warn && target_ == Target::GL && light.spotCutoff == 180.0f &&
+        light.spotExponent != 0.0f) {
+      error(*node, child(path, "spot_model"),
+            "\"warn\" with spot_cutoff 180: Warn's cos^c fall-off covers the half-space in front "
+            "of the source, but GL ignores spot_exponent when spot_cutoff is 180 (" +
+                std::string(kGlRule) +
+                "); spot_cutoff = 90 gives GL the same factor (target = \"reference\" allows it)");
     }
   }
 }
@@ -913,6 +1053,20 @@ bool Loader::readObjectKeys(const toml::table& t, const std::string& path, Objec
     object.back = back;
   }
   if (const toml::node* node = t.get("lights")) readLightList(*node, child(path, "lights"), object);
+  SpecularModel model = SpecularModel::Blinn;
+  if (const toml::node* node =
+          readEnum<SpecularModel>(t, "specular_model", path, kSpecularModels, model)) {
+    object.specularModel = model;
+    requireReference(*node, child(path, "specular_model"), target_,
+                     modelName(kSpecularModels, model), specularLack(model));
+  }
+  if (const toml::node* node = readFloat(t, "roughness", path, object.roughness)) {
+    checkSurfaceParameter(*node, child(path, "roughness"), "roughness", object.roughness);
+  }
+  if (const toml::node* node = readFloat(t, "refractive_index", path, object.refractiveIndex)) {
+    checkSurfaceParameter(*node, child(path, "refractive_index"), "refractive_index",
+                          object.refractiveIndex);
+  }
   return true;
 }
 
@@ -951,7 +1105,9 @@ bool Loader::readAxis(const toml::table& grid, std::string_view key, const std::
     }
     const std::string p = child(path, name);
     const bool tessellation = name != "ambient" && name != "diffuse" && name != "specular" &&
-                              name != "emission" && name != "shininess";
+                              name != "emission" && name != "shininess" &&
+                              name != "specular_model" && name != "roughness" &&
+                              name != "refractive_index";
     if (tessellation && !applies(kind, name)) {
       ok = false;
       error(k.source().begin, p,
@@ -1022,6 +1178,38 @@ bool Loader::readAxis(const toml::table& grid, std::string_view key, const std::
         }
         checkShininess(e, ep, *v);
         changes.push_back([v = *v](Object& o) { o.front.shininess = v; });
+      } else if (name == "roughness" || name == "refractive_index") {
+        const auto v = toFloat(e, ep);
+        if (!v) {
+          ok = false;
+          continue;
+        }
+        checkSurfaceParameter(e, ep, name, *v);
+        if (name == "roughness")
+          changes.push_back([v = *v](Object& o) { o.roughness = v; });
+        else
+          changes.push_back([v = *v](Object& o) { o.refractiveIndex = v; });
+      } else if (name == "specular_model") {
+        const auto* text = e.as_string();
+        std::optional<SpecularModel> model;
+        if (!text) {
+          error(e, ep, "expected a string, got " + typeName(e.type()));
+        } else {
+          for (const auto& [n, m] : kSpecularModels)
+            if (n == text->get()) model = m;
+          if (!model) {
+            error(e, ep,
+                  "unknown value \"" + text->get() +
+                      "\" (allowed: \"blinn\", \"phong\", \"torrance-sparrow\")");
+          } else {
+            requireReference(e, ep, target_, text->get(), specularLack(*model));
+          }
+        }
+        if (!model) {
+          ok = false;
+          continue;
+        }
+        changes.push_back([m = *model](Object& o) { o.specularModel = m; });
       } else {
         std::optional<glm::vec4> c;
         if (e.is_number()) {  // a number v is the grey (v, v, v, 1)
@@ -1210,6 +1398,18 @@ std::vector<std::string> glRefusals(const Scene& scene) {
                            ", glLight: GL_INVALID_VALUE)");
       }
     }
+    // The lecture's models GL lacks (reference/models.h).
+    if (const AttenuationModel m = scene.attenuationModelOf(i); m != AttenuationModel::GL) {
+      refusals.push_back(path + ".attenuation_model = \"" + modelName(kAttenuationModels, m) +
+                         "\"" + (l.attenuationModel ? "" : " (from [render])") + " is " +
+                         attenuationLack(m));
+    }
+    if (l.spotModel == SpotModel::Warn && l.spotCutoff == 180.0f && l.spotExponent != 0.0f) {
+      refusals.push_back(
+          path + ".spot_model = \"warn\" with spot_cutoff = 180 and spot_exponent = " +
+          number(l.spotExponent) + ": GL ignores the exponent when the cutoff is 180" + rule +
+          "); spot_cutoff = 90 gives GL the same factor");
+    }
   }
   auto material = [&](const Material& m, const std::string& path) {
     if (!(m.shininess >= 0.0f && m.shininess <= kGlMaxShininess)) {
@@ -1222,6 +1422,11 @@ std::vector<std::string> glRefusals(const Scene& scene) {
     const std::string path = element("objects", i);
     material(scene.objects[i].front, path + ".material");
     if (scene.objects[i].back) material(*scene.objects[i].back, path + ".back_material");
+    if (const SpecularModel m = scene.specularModelOf(i); m != SpecularModel::Blinn) {
+      refusals.push_back(path + ".specular_model = \"" + modelName(kSpecularModels, m) + "\"" +
+                         (scene.objects[i].specularModel ? "" : " (from [render])") + " is " +
+                         specularLack(m));
+    }
   }
   return refusals;
 }

@@ -27,8 +27,8 @@ struct Camera {
   glm::vec3 eye{0.0f, 0.0f, 5.0f};
   glm::vec3 center{0.0f, 0.0f, 0.0f};
   glm::vec3 up{0.0f, 1.0f, 0.0f};
-  float fovY = 45.0f;                           // degrees, vertical (perspective)
-  glm::vec4 ortho{-3.0f, 3.0f, -3.0f, 3.0f};    // left, right, bottom, top (ortho)
+  float fovY = 45.0f;                         // degrees, vertical (perspective)
+  glm::vec4 ortho{-3.0f, 3.0f, -3.0f, 3.0f};  // left, right, bottom, top (ortho)
   float zNear = 0.1f;
   float zFar = 100.0f;
 };
@@ -47,24 +47,49 @@ enum class Shade { Flat, Smooth, Phong };  // Phong: reference, or GL through pr
 enum class NormalMode { None, Rescale, Normalize };
 enum class Target { GL, Reference };  // Reference: GL's ranges lifted; GL refuses the scene
 
+// The lecture's models beyond GL (reference/models.h, docs/models.md). Every value but the
+// first of each makes a scene reference-only (glRefusals), except SpotModel::Warn, which is
+// GL's own spot factor.
+enum class SpecularModel {
+  Blinn,            // GL's (N·H)^n (§2.14.1)
+  Phong,            // the lecture's cos^n(R, V) (7.2)
+  TorranceSparrow,  // microfacets: roughness, Fresnel, masking (7.4)
+};
+enum class AttenuationModel {
+  GL,             // 1/(k0 + k1·d + k2·d²) (eq. 2.4), no clamp
+  InverseSquare,  // 1/d² (7.2: "mauvais rendu")
+  Clamped,        // min(1/(c1 + c2·d + c3·d²), 1), c = the light's attenuation (7.2)
+  Observer,       // 1/(d0 + d), d0 the point's distance to the observer (7.2)
+};
+enum class SpotModel {
+  GL,    // GL's spot: (max(−VP·ŝ, 0))^e inside the cutoff cone, 1 when the cutoff is 180
+  Warn,  // Warn's directed source (7.4): cos^c of the angle from the axis, c = spot_exponent
+};
+
 struct RenderSettings {
   Shade shade = Shade::Smooth;
   NormalMode normalize = NormalMode::None;
   Target target = Target::GL;
+  // Scene-wide defaults of the per-object / per-light model keys.
+  SpecularModel specularModel = SpecularModel::Blinn;
+  AttenuationModel attenuationModel = AttenuationModel::GL;  // positional lights only
 };
 
 enum class LightSpace { Eye, World };
 
 struct Light {
   glm::vec4 position{0.0f, 0.0f, 1.0f, 0.0f};  // homogeneous; w = 0: directional
-  LightSpace space = LightSpace::Eye;           // World: glLightfv after the view matrix
+  LightSpace space = LightSpace::Eye;          // World: glLightfv after the view matrix
   glm::vec4 ambient{0.0f, 0.0f, 0.0f, 1.0f};
   glm::vec4 diffuse{0.0f, 0.0f, 0.0f, 1.0f};   // light 0: (1,1,1,1), set by defaultLight(0)
   glm::vec4 specular{0.0f, 0.0f, 0.0f, 1.0f};  // likewise
   glm::vec3 spotDirection{0.0f, 0.0f, -1.0f};
   float spotExponent = 0.0f;
-  float spotCutoff = 180.0f;                 // 180: no spot (§2.14.1)
-  glm::vec3 attenuation{1.0f, 0.0f, 0.0f};   // k0, k1, k2
+  float spotCutoff = 180.0f;                // 180: no spot (§2.14.1)
+  glm::vec3 attenuation{1.0f, 0.0f, 0.0f};  // k0, k1, k2
+  // The lecture's models (reference/models.h). Absent: [render] attenuation_model.
+  std::optional<AttenuationModel> attenuationModel;
+  SpotModel spotModel = SpotModel::GL;
 
   bool isDirectional() const { return position.w == 0.0f; }
   bool isSpot() const { return spotCutoff != 180.0f; }
@@ -91,10 +116,10 @@ enum class MeshKind { Sphere, Torus, Plane, Cube, Cylinder };
 
 struct MeshSpec {
   MeshKind kind = MeshKind::Sphere;
-  int slices = 32;  // sphere, cylinder
-  int stacks = 16;  // sphere, cylinder
-  int sides = 16;   // torus: around the tube
-  int rings = 32;   // torus: around the z axis
+  int slices = 32;            // sphere, cylinder
+  int stacks = 16;            // sphere, cylinder
+  int sides = 16;             // torus: around the tube
+  int rings = 32;             // torus: around the z axis
   float innerRadius = 0.25f;  // torus: radius of the tube
   float outerRadius = 1.0f;   // torus: distance from the axis to the tube's centre
   int divisions = 1;          // plane, cube: quads per edge
@@ -117,6 +142,10 @@ struct Object {
   std::optional<Material> back;  // absent: the front material lights back faces too
   // Which lights are on while this object is drawn (indices into Scene::lights); absent: all.
   std::optional<std::vector<int>> lights;
+  // The lecture's specular models (reference/models.h). Absent: [render] specular_model.
+  std::optional<SpecularModel> specularModel;
+  float roughness = 0.3f;        // torrance-sparrow: Beckmann RMS slope m, > 0
+  float refractiveIndex = 1.5f;  // torrance-sparrow: Fresnel's η (dielectric), > 1
 };
 
 // What a scene needs, in the spirit of Mesa's fixed-function state key: only the bits that
@@ -160,6 +189,18 @@ struct Scene {
 
   LightingKey key() const;  // union over the objects
   LightingKey key(std::size_t objectIndex) const;
+
+  // The model each object / light uses: its own key, else [render]'s. A directional light
+  // has no distance and always uses GL's (its attenuation is 1, §2.14.1).
+  SpecularModel specularModelOf(std::size_t objectIndex) const {
+    const Object& o = objects.at(objectIndex);
+    return o.specularModel.value_or(render.specularModel);
+  }
+  AttenuationModel attenuationModelOf(std::size_t lightIndex) const {
+    const Light& l = lights.at(lightIndex);
+    if (l.isDirectional()) return AttenuationModel::GL;
+    return l.attenuationModel.value_or(render.attenuationModel);
+  }
 };
 
 }  // namespace lightlab::scene

@@ -83,12 +83,18 @@ std::vector<unsigned char> base64Decode(const std::string& text) {
   int bits = 0;
   for (char c : text) {
     int v;
-    if (c >= 'A' && c <= 'Z') v = c - 'A';
-    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') v = c - '0' + 52;
-    else if (c == '+') v = 62;
-    else if (c == '/') v = 63;
-    else continue;  // '=' padding, whitespace
+    if (c >= 'A' && c <= 'Z')
+      v = c - 'A';
+    else if (c >= 'a' && c <= 'z')
+      v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9')
+      v = c - '0' + 52;
+    else if (c == '+')
+      v = 62;
+    else if (c == '/')
+      v = 63;
+    else
+      continue;  // '=' padding, whitespace
     value = (value << 6) | unsigned(v);
     bits += 6;
     if (bits >= 8) {
@@ -231,7 +237,8 @@ class Browser {
       if (left <= 0) throw BrowserFailure{"no answer from the browser in time"};
       pollfd p{read_, POLLIN, 0};
       const int ready = ::poll(&p, 1, int(std::min<long long>(left, 1000)));
-      if (ready < 0 && errno != EINTR) throw BrowserFailure{"poll: " + std::string(std::strerror(errno))};
+      if (ready < 0 && errno != EINTR)
+        throw BrowserFailure{"poll: " + std::string(std::strerror(errno))};
       if (ready <= 0) continue;
       char chunk[65536];
       const ssize_t n = ::read(read_, chunk, sizeof chunk);
@@ -253,9 +260,12 @@ std::string describeArgs(const json& args) {
   std::string text;
   for (const auto& a : args) {
     if (!text.empty()) text += " ";
-    if (a.contains("value") && a["value"].is_string()) text += a["value"].get<std::string>();
-    else if (a.contains("value")) text += a["value"].dump();
-    else text += a.value("description", a.value("type", "?"));
+    if (a.contains("value") && a["value"].is_string())
+      text += a["value"].get<std::string>();
+    else if (a.contains("value"))
+      text += a["value"].dump();
+    else
+      text += a.value("description", a.value("type", "?"));
   }
   return text;
 }
@@ -346,15 +356,14 @@ int check(const Options& options) {
       browser.setDeadline(start + std::chrono::seconds(options.timeoutSeconds));
       const std::string target =
           browser.call("Target.createTarget", {{"url", "about:blank"}})["targetId"];
-      const std::string session =
-          browser.call("Target.attachToTarget", {{"targetId", target}, {"flatten", true}})
-              ["sessionId"];
+      const std::string session = browser.call(
+          "Target.attachToTarget", {{"targetId", target}, {"flatten", true}})["sessionId"];
       for (const char* domain : {"Page.enable", "Runtime.enable", "Log.enable", "Network.enable"})
         browser.call(domain, json::object(), session);
-      browser.call("Emulation.setDeviceMetricsOverride",
-                   {{"width", options.width}, {"height", 900}, {"deviceScaleFactor", 1},
-                    {"mobile", false}},
-                   session);
+      browser.call(
+          "Emulation.setDeviceMetricsOverride",
+          {{"width", options.width}, {"height", 900}, {"deviceScaleFactor", 1}, {"mobile", false}},
+          session);
       EventLog log;
       const std::string url = "file://" + percentEncodePath(file.string());
       const json navigated = browser.call("Page.navigate", {{"url", url}}, session);
@@ -380,9 +389,8 @@ int check(const Options& options) {
         links: Array.from(document.querySelectorAll('a[href]')).map(a => a.href),
         height: Math.max(document.documentElement.scrollHeight,
                          document.body ? document.body.scrollHeight : 0)}))js";
-      const json evaluated =
-          browser.call("Runtime.evaluate", {{"expression", inspect}, {"returnByValue", true}},
-                       session);
+      const json evaluated = browser.call(
+          "Runtime.evaluate", {{"expression", inspect}, {"returnByValue", true}}, session);
       const json page = json::parse(evaluated["result"].value("value", "{}"), nullptr, false);
       if (page.is_discarded() || !page.contains("images"))
         throw BrowserFailure{"cannot inspect the page"};
@@ -402,8 +410,10 @@ int check(const Options& options) {
       if (!options.screenshot.empty()) {
         const int height = std::min(page.value("height", 900), 16384);
         browser.call("Emulation.setDeviceMetricsOverride",
-                     {{"width", options.width}, {"height", std::max(height, 1)},
-                      {"deviceScaleFactor", 1}, {"mobile", false}},
+                     {{"width", options.width},
+                      {"height", std::max(height, 1)},
+                      {"deviceScaleFactor", 1},
+                      {"mobile", false}},
                      session);
         const json shot = browser.call("Page.captureScreenshot", {{"format", "png"}}, session);
         const auto png = base64Decode(shot.value("data", ""));
@@ -444,11 +454,16 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (arg == "--chromium") options.chromium = value();
-    else if (arg == "--screenshot") options.screenshot = value();
-    else if (arg == "--timeout") options.timeoutSeconds = std::atoi(value().c_str());
-    else if (arg == "--width") options.width = std::atoi(value().c_str());
-    else if (!arg.starts_with("-") && options.file.empty()) options.file = arg;
+    if (arg == "--chromium")
+      options.chromium = value();
+    else if (arg == "--screenshot")
+      options.screenshot = value();
+    else if (arg == "--timeout")
+      options.timeoutSeconds = std::atoi(value().c_str());
+    else if (arg == "--width")
+      options.width = std::atoi(value().c_str());
+    else if (!arg.starts_with("-") && options.file.empty())
+      options.file = arg;
     else {
       std::cerr << "usage: html_check [--chromium PATH] [--screenshot OUT.png] [--timeout S] "
                    "[--width PX] FILE.html\n";

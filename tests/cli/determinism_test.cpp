@@ -59,10 +59,14 @@ TEST_P(GlDeterminism, SameSceneTwiceIsBitIdentical) {
   auto a = backend(GetParam(), prepared.width, prepared.height);
   ASSERT_TRUE(a);
   const std::vector<float> first = draw(*a, scene, prepared);
-  // Something was drawn: not every pixel is the background.
-  std::size_t lit = 0;
-  for (std::size_t i = 0; i < first.size(); i += 4) lit += first[i + 1] > 0.2f;
-  EXPECT_GT(lit, first.size() / 4 / 10);
+  // Something was drawn: the sphere alone covers about 12% of the image (radius 1 at distance
+  // 6, fov 40°: some 20 x 24 pixels of radius in 160 x 96), so at least 5% differ from the
+  // background by more than one 8-bit step.
+  std::size_t covered = 0;
+  for (std::size_t i = 0; i < first.size(); i += 4)
+    covered += std::fabs(first[i] - scene.image.background.r) > 1.0f / 255.0f ||
+               std::fabs(first[i + 2] - scene.image.background.b) > 1.0f / 255.0f;
+  EXPECT_GT(covered, first.size() / 4 / 20);
   // The same context again: the driver issues only what differs, the image must not.
   EXPECT_TRUE(sameBits(draw(*a, scene, prepared), first)) << "second draw in the same context";
   a.reset();
@@ -93,8 +97,8 @@ void expectReferenceDeterministic() {
     for (int c = 0; c < 4; ++c) {
       const T x = a.colorT[i][c], y = b.colorT[i][c];
       // long double has padding bytes: compare the value, its sign and NaN-ness.
-      const bool same = (x == y && std::signbit(x) == std::signbit(y)) ||
-                        (std::isnan(x) && std::isnan(y));
+      const bool same =
+          (x == y && std::signbit(x) == std::signbit(y)) || (std::isnan(x) && std::isnan(y));
       differ += !same;
     }
   }

@@ -40,29 +40,41 @@ static void init(void) {
   char buffer[512];
   snprintf(buffer, sizeof buffer, "%s", spec);
   for (char* item = strtok(buffer, ","); item; item = strtok(NULL, ",")) {
-    if (strcmp(item, "no-context") == 0) faultNoContext = 1;
-    else if (strcmp(item, "no-current") == 0) faultNoCurrent = 1;
-    else if (strcmp(item, "audit") == 0) audit = 1;
-    else if (strncmp(item, "no-proc=", 8) == 0) snprintf(procMissing, sizeof procMissing, "%s", item + 8);
-    else if (strncmp(item, "gl=", 3) == 0) snprintf(glFault, sizeof glFault, "%s", item + 3);
-    else if (strncmp(item, "call=", 5) == 0) faultCall = atoi(item + 5);
-    else if (strcmp(item, "none") == 0) continue;
-    else fprintf(stderr, "llfault: unknown LLFAULT item '%s'\n", item);
+    if (strcmp(item, "no-context") == 0)
+      faultNoContext = 1;
+    else if (strcmp(item, "no-current") == 0)
+      faultNoCurrent = 1;
+    else if (strcmp(item, "audit") == 0)
+      audit = 1;
+    else if (strncmp(item, "no-proc=", 8) == 0)
+      snprintf(procMissing, sizeof procMissing, "%s", item + 8);
+    else if (strncmp(item, "gl=", 3) == 0)
+      snprintf(glFault, sizeof glFault, "%s", item + 3);
+    else if (strncmp(item, "call=", 5) == 0)
+      faultCall = atoi(item + 5);
+    else if (strcmp(item, "none") == 0)
+      continue;
+    else
+      fprintf(stderr, "llfault: unknown LLFAULT item '%s'\n", item);
   }
 }
 
-static void* next(const char* name) {
-  void* f = dlsym(RTLD_NEXT, name);
-  if (!f) {
+/* The next definition of NAME (Mesa's). dlsym returns an object pointer: copied, not cast, into a
+ * function pointer (ISO C has no conversion between the two). */
+static Proc next(const char* name) {
+  void* symbol = dlsym(RTLD_NEXT, name);
+  if (!symbol) {
     fprintf(stderr, "llfault: %s not found\n", name);
     abort();
   }
+  Proc f;
+  memcpy(&f, &symbol, sizeof f);
   return f;
 }
 
 static Proc realProc(const char* name) {
   static Proc (*real)(const char*);
-  if (!real) real = (Proc (*)(const char*))next("OSMesaGetProcAddress");
+  if (!real) real = (Proc(*)(const char*))next("OSMesaGetProcAddress");
   return real(name);
 }
 
@@ -128,8 +140,8 @@ static OSMesaContext current(void) {
 GLboolean OSMesaMakeCurrent(OSMesaContext c, void* buffer, GLenum type, GLsizei w, GLsizei h) {
   init();
   static GLboolean (*real)(OSMesaContext, void*, GLenum, GLsizei, GLsizei);
-  if (!real) real = (GLboolean(*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei))next(
-                 "OSMesaMakeCurrent");
+  if (!real)
+    real = (GLboolean(*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei))next("OSMesaMakeCurrent");
   if (c && faultNoCurrent) return 0;
   if (current() && current() != c) auditPending("the context was released");
   return real(c, buffer, type, w, h);
@@ -195,10 +207,10 @@ static const struct {
   const char* name;
   Proc wrapper;
 } kWrappers[] = {
-    {"glLightfv", (Proc)wLightfv},       {"glMaterialfv", (Proc)wMaterialfv},
-    {"glMaterialf", (Proc)wMaterialf},   {"glLightModelfv", (Proc)wLightModelfv},
-    {"glShadeModel", (Proc)wShadeModel}, {"glEnable", (Proc)wEnable},
-    {"glViewport", (Proc)wViewport},     {"glClear", (Proc)wClear},
+    {"glLightfv", (Proc)wLightfv},           {"glMaterialfv", (Proc)wMaterialfv},
+    {"glMaterialf", (Proc)wMaterialf},       {"glLightModelfv", (Proc)wLightModelfv},
+    {"glShadeModel", (Proc)wShadeModel},     {"glEnable", (Proc)wEnable},
+    {"glViewport", (Proc)wViewport},         {"glClear", (Proc)wClear},
     {"glDrawElements", (Proc)wDrawElements}, {"glFinish", (Proc)wFinish},
 };
 

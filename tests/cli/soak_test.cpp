@@ -90,10 +90,10 @@ TEST(Soak, AThousandGlRendersKeepMemoryFlat) {
     if (i == kWarmUp) warm = residentBytes();
   }
   const long last = residentBytes();
-  std::printf("GL: %d renders (fresh OSMesa context each); RSS after %d: %.1f MiB, after %d: "
-              "%.1f MiB, growth %+.0f kB\n",
-              kRenders, kWarmUp, warm / 1048576.0, kRenders, last / 1048576.0,
-              (last - warm) / 1024.0);
+  std::printf(
+      "GL: %d renders (fresh OSMesa context each); RSS after %d: %.1f MiB, after %d: "
+      "%.1f MiB, growth %+.0f kB\n",
+      kRenders, kWarmUp, warm / 1048576.0, kRenders, last / 1048576.0, (last - warm) / 1024.0);
   if (kAsan) GTEST_SKIP() << "RSS not asserted under ASan (quarantine); LeakSanitizer checks";
   EXPECT_LT(last - warm, kMaxGrowthBytes);
 }
@@ -113,10 +113,10 @@ TEST(Soak, AThousandReferenceRendersKeepMemoryFlat) {
     if (i == kWarmUp) warm = residentBytes();
   }
   const long last = residentBytes();
-  std::printf("reference: %d renders; RSS after %d: %.1f MiB, after %d: %.1f MiB, growth %+.0f "
-              "kB\n",
-              kRenders, kWarmUp, warm / 1048576.0, kRenders, last / 1048576.0,
-              (last - warm) / 1024.0);
+  std::printf(
+      "reference: %d renders; RSS after %d: %.1f MiB, after %d: %.1f MiB, growth %+.0f "
+      "kB\n",
+      kRenders, kWarmUp, warm / 1048576.0, kRenders, last / 1048576.0, (last - warm) / 1024.0);
   if (kAsan) GTEST_SKIP() << "RSS not asserted under ASan (quarantine); LeakSanitizer checks";
   EXPECT_LT(last - warm, kMaxGrowthBytes);
 }

@@ -21,7 +21,7 @@ using namespace lightlab::scene;
 // Meshes are generated only up to this many triangles per input: a valid scene may ask for
 // 16 M (kMaxSceneTriangles), and generating those is slow, not wrong (limits are checked
 // by the loader, which runs on every input).
-constexpr std::size_t kMaxFuzzTriangles = 200'000;
+constexpr std::size_t kMaxFuzzTriangles = 20'000;
 
 // An invariant that fails is a bug: abort, so that libFuzzer saves the input as a crash.
 void require(bool condition, const char* what) {

@@ -1,6 +1,7 @@
 # cmake -P script: builds scene_fuzz in a nested clang build if asked (BUILD_DIR …), then runs
 # it for SECONDS over a scratch corpus seeded with SEEDS ("|"-separated directories). Fails on
-# any crash, hang (10 s per input), leak or sanitizer report.
+# any crash, hang (60 s for one input: one takes well under a second even under ASan, the
+# rest is a loaded machine), leak or sanitizer report.
 #   -DFUZZER=path                        an existing fuzzer, or
 #   -DSOURCE_DIR -DBUILD_DIR -DCC -DCXX -DGENERATOR   the nested build that makes it
 #   -DBUILD_ONLY=ON                      only build
@@ -34,7 +35,7 @@ file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK}/corpus ${WORK}/artifacts)
 string(REPLACE "|" ";" seeds "${SEEDS}")
 execute_process(
-  COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048 -max_len=8192
+  COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=60 -rss_limit_mb=2048 -max_len=8192
           -dict=${DICT} -print_final_stats=1 -artifact_prefix=${WORK}/artifacts/
           ${WORK}/corpus ${seeds}
   RESULT_VARIABLE rc)

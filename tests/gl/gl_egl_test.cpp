@@ -105,11 +105,12 @@ std::string differences(const V& a, const V& b, int width) {
   }
   if (count == 0) return {};
   char text[256];
-  std::snprintf(text, sizeof text, "%zu pixels differ, the first at (%zu, %zu): %g %g %g %g vs %g %g %g %g",
-                count, first % std::size_t(width), first / std::size_t(width),
-                double(a[first * 4]), double(a[first * 4 + 1]), double(a[first * 4 + 2]),
-                double(a[first * 4 + 3]), double(b[first * 4]), double(b[first * 4 + 1]),
-                double(b[first * 4 + 2]), double(b[first * 4 + 3]));
+  std::snprintf(text, sizeof text,
+                "%zu pixels differ, the first at (%zu, %zu): %g %g %g %g vs %g %g %g %g", count,
+                first % std::size_t(width), first / std::size_t(width), double(a[first * 4]),
+                double(a[first * 4 + 1]), double(a[first * 4 + 2]), double(a[first * 4 + 3]),
+                double(b[first * 4]), double(b[first * 4 + 1]), double(b[first * 4 + 2]),
+                double(b[first * 4 + 3]));
   return text;
 }
 
@@ -152,8 +153,8 @@ TEST(GlEgl, TheOtherDriverIsRefusedWithTheReason) {
 
 // Row 0 is the top row in every orientation: a plane translated to +y lands in the first rows.
 TEST(GlEgl, RowZeroIsTheTopRow) {
-  for (EglOrientation orientation : {EglOrientation::ClipControl, EglOrientation::FlipProjection,
-                                     EglOrientation::YUp}) {
+  for (EglOrientation orientation :
+       {EglOrientation::ClipControl, EglOrientation::FlipProjection, EglOrientation::YUp}) {
     for (PixelFormat format : {PixelFormat::RGBA32F, PixelFormat::RGBA8}) {
       const int w = 16, h = 8;
       BackendResult made = make(BackendKind::Egl, format, w, h, orientation);
@@ -237,8 +238,8 @@ TEST(GlEgl, GalleryPixelsEqualOSMesa) {
       // The projection flip breaks fill-rule ties the other way on llvmpipe: measured, not
       // asserted equal; such ties are pixel centres exactly on an edge, a small minority.
       if (!flipDiff.empty()) {
-        std::printf("[ measured ] %-24s %-7s EGL (projection flip) vs OSMesa: %s\n",
-                    s.name.c_str(), name, flipDiff.c_str());
+        std::printf("[ measured ] %-24s %-7s EGL (projection flip) vs OSMesa: %s\n", s.name.c_str(),
+                    name, flipDiff.c_str());
         flipDiffering += std::stoul(flipDiff);
       }
       pixels += std::size_t(prepared.width) * std::size_t(prepared.height);
@@ -246,8 +247,8 @@ TEST(GlEgl, GalleryPixelsEqualOSMesa) {
     }
   }
   EXPECT_EQ(compared, 2 * scenes.size());
-  std::printf("[ measured ] projection flip: %zu of %zu pixels differ from OSMesa\n",
-              flipDiffering, pixels);
+  std::printf("[ measured ] projection flip: %zu of %zu pixels differ from OSMesa\n", flipDiffering,
+              pixels);
   EXPECT_LT(flipDiffering, pixels / 1000);
 }
 
@@ -258,10 +259,10 @@ TEST(GlEgl, YUpFboIsTheSameImageWithinRounding) {
   ASSERT_FALSE(scenes.empty());
   const scene::Scene& s = byName(scenes, "shading-gouraud");  // smooth, shiny: varied colours
   const scene::PreparedScene prepared = scene::prepare(s);
-  BackendResult osmesa = make(BackendKind::OSMesa, PixelFormat::RGBA32F, prepared.width,
-                              prepared.height);
-  BackendResult egl = make(BackendKind::Egl, PixelFormat::RGBA32F, prepared.width,
-                           prepared.height, EglOrientation::YUp);
+  BackendResult osmesa =
+      make(BackendKind::OSMesa, PixelFormat::RGBA32F, prepared.width, prepared.height);
+  BackendResult egl = make(BackendKind::Egl, PixelFormat::RGBA32F, prepared.width, prepared.height,
+                           EglOrientation::YUp);
   ASSERT_TRUE(osmesa.backend && egl.backend) << osmesa.error << egl.error;
   const Rendered a = render(*osmesa.backend, s, prepared);
   const Rendered b = render(*egl.backend, s, prepared);
@@ -276,9 +277,10 @@ TEST(GlEgl, YUpFboIsTheSameImageWithinRounding) {
     // 2 × 8 roundings of values ≤ 1 (docs/tolerance.md, raster-float) ≈ 9.5e-7
     far += d > 9.5e-7f ? 1 : 0;
   }
-  std::printf("[ measured ] %s y-up EGL vs OSMesa: %zu values differ, %zu by more than "
-              "9.5e-7 (of %zu)\n",
-              s.name.c_str(), differing, far, a.floats.size());
+  std::printf(
+      "[ measured ] %s y-up EGL vs OSMesa: %zu values differ, %zu by more than "
+      "9.5e-7 (of %zu)\n",
+      s.name.c_str(), differing, far, a.floats.size());
   EXPECT_LT(far, a.floats.size() / 100);  // edge pixels only: well under 1% of the image
 }
 
@@ -346,9 +348,10 @@ TEST(GlEgl, LevelsEqualOSMesa) {
         windowDiffer += dy != 0.0f ? 1 : 0;
       }
     }
-    std::printf("[ measured ] feedback %s: %zu vertices, colours identical, window y differs "
-                "in %zu (max %.3g)\n",
-                s.name.c_str(), vertices, windowDiffer, double(maxWindow));
+    std::printf(
+        "[ measured ] feedback %s: %zu vertices, colours identical, window y differs "
+        "in %zu (max %.3g)\n",
+        s.name.c_str(), vertices, windowDiffer, double(maxWindow));
   }
   // Probes: one per pixel of a small block around the centre, on the first object's plane
   // of view — eye positions on z = -5 under the scene's projection need not hit the object,
@@ -370,7 +373,8 @@ TEST(GlEgl, LevelsEqualOSMesa) {
     }
   const ProbeResult pa =
       probePoints(*osmesa.backend, s, prepared, objects, positions, normals, pixels);
-  const ProbeResult pb = probePoints(*egl.backend, s, prepared, objects, positions, normals, pixels);
+  const ProbeResult pb =
+      probePoints(*egl.backend, s, prepared, objects, positions, normals, pixels);
   ASSERT_TRUE(pa.ok() && pb.ok()) << pa.error << pb.error;
   EXPECT_EQ(pa.misses, 0u);
   EXPECT_EQ(pb.misses, 0u);
@@ -410,8 +414,8 @@ TEST(GlEgl, DevicePlatform) {
   ASSERT_TRUE(a.drawn.ok() && b.drawn.ok());
   EXPECT_EQ(a.floats, b.floats);
 
-  BackendResult missing = make(BackendKind::Egl, PixelFormat::RGBA32F, 8, 8,
-                               EglOrientation::Auto, int(info.devices.size()));
+  BackendResult missing = make(BackendKind::Egl, PixelFormat::RGBA32F, 8, 8, EglOrientation::Auto,
+                               int(info.devices.size()));
   EXPECT_FALSE(missing.backend);
   EXPECT_NE(missing.error.find("does not exist"), std::string::npos) << missing.error;
 }

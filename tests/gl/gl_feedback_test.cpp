@@ -41,8 +41,8 @@ std::unique_ptr<Backend> makeBackend(int width, int height) {
   return std::move(made.backend);
 }
 
-#define SKIP_ON_SOFTPIPE()                                                       \
-  if (processDriver() == "softpipe")                                             \
+#define SKIP_ON_SOFTPIPE()                                                         \
+  if (processDriver() == "softpipe")                                               \
   GTEST_SKIP() << "softpipe crashes in feedback mode (LLVMPIPE.md): refused, see " \
                   "RefusesSoftpipe"
 
@@ -139,7 +139,8 @@ TEST(GlFeedback, ClippedVerticesAreMissing) {
     EXPECT_EQ(result.objects[0].vertices[i].present, !outside) << "vertex " << i;
     if (!outside) {
       // each colour matched to its own vertex: window x from its own position
-      EXPECT_EQ(result.objects[0].vertices[i].window.x, mesh.positions[i].x < -0.5f ? 14.0f : 16.0f);
+      EXPECT_EQ(result.objects[0].vertices[i].window.x,
+                mesh.positions[i].x < -0.5f ? 14.0f : 16.0f);
     }
   }
   EXPECT_EQ(expectClipped, 3u);
@@ -299,10 +300,11 @@ TEST(GlFeedback, GalleryVertexColoursAgainstTheSpecification) {
         }
       }
     }
-    std::printf("[ measured ] %-22s %6zu vertices (%zu clipped, %zu unstable): max |GL - truth| "
-                "%.3g (threshold %.3g), max |GL - float reference| %.3g, %5.1f%% bit-exact\n",
-                s.name.c_str(), vertices, clipped, unstable, maxTruth, threshold, maxFloat,
-                vertices ? 100.0 * double(exactFloat) / double(vertices) : 0.0);
+    std::printf(
+        "[ measured ] %-22s %6zu vertices (%zu clipped, %zu unstable): max |GL - truth| "
+        "%.3g (threshold %.3g), max |GL - float reference| %.3g, %5.1f%% bit-exact\n",
+        s.name.c_str(), vertices, clipped, unstable, maxTruth, threshold, maxFloat,
+        vertices ? 100.0 * double(exactFloat) / double(vertices) : 0.0);
     allVertices += vertices;
     allFailures += failures;
   }

@@ -9,7 +9,7 @@ foreach(name scene_editor_test scene_toml_test listing_diff_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE lightlab_window_model lightlab_scene GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE LIGHTLAB_SOURCE_DIR="${lightlab_root}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "window")
 endforeach()
 
 find_program(XVFB_RUN xvfb-run)
@@ -19,7 +19,7 @@ if(NOT XVFB_RUN)
 endif()
 
 # One CTest entry per executable: each runs whole under its own X server.
-foreach(name window_pixels_test window_edit_test window_resize_test)
+foreach(name window_pixels_test window_edit_test window_resize_test window_reload_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE lightlab_window GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE LIGHTLAB_SOURCE_DIR="${lightlab_root}")
@@ -43,6 +43,13 @@ if(IDIFF)
     set_tests_properties(window.cli.screenshot.${scene} PROPERTIES TIMEOUT 120 LABELS "window")
   endforeach()
 endif()
+
+# Export: the TOML loads and renders the same picture; the C program is `lightlab trace`'s.
+add_test(NAME window.cli.export
+  COMMAND ${CMAKE_COMMAND} -DLIGHTLAB=$<TARGET_FILE:lightlab> -DXVFB_RUN=${XVFB_RUN}
+          -DIDIFF=${IDIFF} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-export
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/export.cmake)
+set_tests_properties(window.cli.export PROPERTIES TIMEOUT 120 LABELS "window")
 
 # Frame times with the UI at 1280×720 under Xvfb (llvmpipe): logged (ctest -V, and the CSV
 # files), not asserted — only that the session ran without a GL error.

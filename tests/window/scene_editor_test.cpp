@@ -88,9 +88,9 @@ TEST(SceneEditor, TessellationStaysInTheLoadersRanges) {
 TEST(SceneEditor, NoEditMakesASceneGlRefuses) {
   SceneEditor e(gallery("spot"));
   std::mt19937 rng(20240613);  // fixed seed: reproducible
-  const float extremes[] = {-1e30f, -200.0f, -1.0f, -0.0f, 0.0f,  1e-40f, 0.5f, 89.9f,
-                            90.0f,  90.01f, 128.0f, 128.5f, 179.0f, 180.0f, 181.0f, 1e30f,
-                            kNaN,   kInf,   -kInf};
+  const float extremes[] = {-1e30f, -200.0f, -1.0f,  -0.0f,  0.0f,   1e-40f, 0.5f,
+                            89.9f,  90.0f,   90.01f, 128.0f, 128.5f, 179.0f, 180.0f,
+                            181.0f, 1e30f,   kNaN,   kInf,   -kInf};
   auto pick = [&] { return extremes[rng() % std::size(extremes)]; };
   for (int step = 0; step < 5000; ++step) {
     const int light = int(rng() % 8);

@@ -58,8 +58,8 @@ class WindowEdit : public testing::Test {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
-    window_ = glfwCreateWindow(scene_.image.width, scene_.image.height, "edit test", nullptr,
-                               nullptr);
+    window_ =
+        glfwCreateWindow(scene_.image.width, scene_.image.height, "edit test", nullptr, nullptr);
     ASSERT_NE(window_, nullptr);
     glfwMakeContextCurrent(window_);
     std::string error;
@@ -97,7 +97,12 @@ class WindowEdit : public testing::Test {
   void expectSameAsOsmesa(const Rendered& window, const scene::Scene& s) {
     const Rendered expected = osmesa(s);
     EXPECT_EQ(window.trace.listing(), expected.trace.listing());
-    EXPECT_TRUE(window.pixels.pixels == expected.pixels.pixels);
+    std::size_t differ = 0, first = 0;
+    for (std::size_t i = 0; i < expected.pixels.pixels.size(); ++i)
+      if (window.pixels.pixels[i] != expected.pixels.pixels[i] && differ++ == 0) first = i;
+    EXPECT_EQ(differ, 0u) << "first at value " << first << " (pixel " << first / 4 << "): window "
+                          << int(window.pixels.pixels[first]) << ", OSMesa "
+                          << int(expected.pixels.pixels[first]);
   }
 
   scene::Scene scene_;

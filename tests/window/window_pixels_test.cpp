@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
 namespace lightlab::window {
 namespace {
@@ -52,10 +53,12 @@ std::string firstDifference(const image::Image8& a, const image::Image& b, std::
         const int va = a.at(x, y)[c];
         const int vb = int(std::lround(b.at(x, y)[c] * 255.0f));  // PNG read back as x/255
         if (va == vb) continue;
-        if (count++ == 0)
-          first = "(" + std::to_string(x) + ", " + std::to_string(y) + ") channel " +
-                  std::to_string(c) + ": OSMesa " + std::to_string(va) + ", window " +
-                  std::to_string(vb);
+        if (count++ == 0) {
+          std::ostringstream where;
+          where << "(" << x << ", " << y << ") channel " << c << ": OSMesa " << va << ", window "
+                << vb;
+          first = where.str();
+        }
       }
   return first;
 }

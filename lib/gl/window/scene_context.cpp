@@ -126,6 +126,12 @@ bool SceneContext::makeCurrent() const {
   return glfwGetCurrentContext() == window_;
 }
 
+bool SceneContext::rebind() const {
+  glfwMakeContextCurrent(nullptr);
+  glfwMakeContextCurrent(window_);
+  return glfwGetCurrentContext() == window_;
+}
+
 std::string SceneContext::takeError() const {
   std::string first;
   for (GLenum e = api_->glGetError(); e != GL_NO_ERROR; e = api_->glGetError())
@@ -185,8 +191,7 @@ std::string SceneContext::bindTarget(const FrameRequest& request, int width, int
     gl.glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
     gl.glBindRenderbuffer(GL_RENDERBUFFER, 0);
     gl.glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    w.glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colorTexture_,
-                             0);
+    w.glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colorTexture_, 0);
     gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                  depthBuffer_);
     const GLenum status = gl.glCheckFramebufferStatus(GL_FRAMEBUFFER);
@@ -209,7 +214,7 @@ Frame SceneContext::render(const scene::Scene& scene, const scene::PreparedScene
                            const FrameRequest& request) {
   Frame frame;
   frame.yDown = yDown(request.target);
-  if (!makeCurrent()) {
+  if (!rebind()) {
     frame.error = "cannot make the window's GL context current";
     return frame;
   }

@@ -32,13 +32,13 @@ struct FrameRequest {
 };
 
 struct Frame {
-  DrawResult drawn;       // the trace and the first GL error
-  image::Image color;     // RGBA float, row 0 at the top (an RGBA8 buffer as x/255)
-  image::Image8 color8;   // an RGBA8 buffer's bytes, row 0 at the top
-  double drawMs = 0;      // Driver::draw, which ends with glFinish
-  double readMs = 0;      // glReadPixels and the row reordering
-  bool yDown = false;     // the orientation Mesa drew in (see SceneContext::yDown)
-  std::string error;      // set-up failure (framebuffer incomplete, size mismatch)
+  DrawResult drawn;      // the trace and the first GL error
+  image::Image color;    // RGBA float, row 0 at the top (an RGBA8 buffer as x/255)
+  image::Image8 color8;  // an RGBA8 buffer's bytes, row 0 at the top
+  double drawMs = 0;     // Driver::draw, which ends with glFinish
+  double readMs = 0;     // glReadPixels and the row reordering
+  bool yDown = false;    // the orientation Mesa drew in (see SceneContext::yDown)
+  std::string error;     // set-up failure (framebuffer incomplete, size mismatch)
   bool ok() const { return error.empty() && drawn.ok(); }
 };
 
@@ -53,6 +53,10 @@ class SceneContext {
 
   // Makes the context current on the calling thread (one thread at a time).
   bool makeCurrent() const;
+  // Makes it current again even if GLFW believes it is: an OSMesa context made current (or
+  // released) in this thread since then switched Mesa's dispatch under GLX's feet (measured:
+  // the window's draws then did nothing). render() does this once per frame.
+  bool rebind() const;
   ContextInfo info() const { return info_; }
   const Api& api() const { return *api_; }
   const WindowApi& windowApi() const { return *windowApi_; }

@@ -61,7 +61,7 @@ glm::vec4& colorOf(scene::Material& m, MaterialColor which) {
   return m.emission;
 }
 const char* nameOf(LightColor which) {
-  return which == LightColor::Ambient ? "ambient"
+  return which == LightColor::Ambient   ? "ambient"
          : which == LightColor::Diffuse ? "diffuse"
                                         : "specular";
 }
@@ -218,7 +218,8 @@ void SceneEditor::replaceScene(const scene::Scene& scene) {
 
 bool SceneEditor::setLightOn(int light, bool on) {
   if (!validLight(light)) return false;
-  return change(lightKey(light, "on"), [&](EditableState& s) { return assign(s.lightOn[light], on); });
+  return change(lightKey(light, "on"),
+                [&](EditableState& s) { return assign(s.lightOn[light], on); });
 }
 
 bool SceneEditor::setDirectional(int light, bool directional) {
@@ -259,16 +260,14 @@ bool SceneEditor::setLightSpace(int light, scene::LightSpace space) {
 
 bool SceneEditor::setLightColor(int light, LightColor which, const glm::vec4& color) {
   if (!validLight(light) || !finite(color)) return false;
-  return change(lightKey(light, nameOf(which)), [&](EditableState& s) {
-    return assign(colorOf(s.lights[light], which), color);
-  });
+  return change(lightKey(light, nameOf(which)),
+                [&](EditableState& s) { return assign(colorOf(s.lights[light], which), color); });
 }
 
 bool SceneEditor::setSpotDirection(int light, const glm::vec3& direction) {
   if (!validLight(light) || !finite(direction) || direction == glm::vec3(0.0f)) return false;
-  return change(lightKey(light, "spot_direction"), [&](EditableState& s) {
-    return assign(s.lights[light].spotDirection, direction);
-  });
+  return change(lightKey(light, "spot_direction"),
+                [&](EditableState& s) { return assign(s.lights[light].spotDirection, direction); });
 }
 
 bool SceneEditor::setSpotExponent(int light, float exponent) {
@@ -411,9 +410,8 @@ bool SceneEditor::setTessellation(int object, const scene::MeshSpec& mesh) {
   if (!validObject(object)) return false;
   scene::MeshSpec m = clampMesh(mesh);
   m.kind = state_.scene.objects[std::size_t(object)].mesh.kind;
-  const std::size_t others =
-      sceneTriangles(state_.scene) -
-      scene::triangleCount(state_.scene.objects[std::size_t(object)].mesh);
+  const std::size_t others = sceneTriangles(state_.scene) -
+                             scene::triangleCount(state_.scene.objects[std::size_t(object)].mesh);
   if (others + scene::triangleCount(m) > std::size_t(scene::kMaxSceneTriangles)) return false;
   return change("objects[" + std::to_string(object) + "].mesh", [&](EditableState& s) {
     scene::MeshSpec& have = s.scene.objects[std::size_t(object)].mesh;
@@ -455,8 +453,8 @@ void SceneEditor::orbit(float azimuthDegrees, float elevationDegrees) {
   offset = glm::vec3(glm::rotate(glm::mat4(1.0f), glm::radians(-azimuthDegrees), up) *
                      glm::vec4(offset, 0.0f));
   const float polar = std::acos(std::clamp(glm::dot(offset / distance, up), -1.0f, 1.0f));
-  const float wanted = std::clamp(polar - glm::radians(elevationDegrees), glm::radians(2.0f),
-                                  glm::radians(178.0f));
+  const float wanted =
+      std::clamp(polar - glm::radians(elevationDegrees), glm::radians(2.0f), glm::radians(178.0f));
   const glm::vec3 right = glm::cross(up, offset);
   if (glm::length(right) > 0.0f) {
     offset = glm::vec3(glm::rotate(glm::mat4(1.0f), wanted - polar, glm::normalize(right)) *

@@ -58,7 +58,7 @@ class SceneEditor {
   bool setLightSpace(int light, scene::LightSpace space);
   bool setLightColor(int light, LightColor which, const glm::vec4& color);
   bool setSpotDirection(int light, const glm::vec3& direction);  // non-zero
-  bool setSpotExponent(int light, float exponent);                // clamped to [0, 128]
+  bool setSpotExponent(int light, float exponent);               // clamped to [0, 128]
   // Clamped to [0, 90]; above 90 it becomes 180, "no spot" (GL accepts nothing between).
   bool setSpotCutoff(int light, float cutoff);
   bool setAttenuation(int light, const glm::vec3& k);  // each ≥ 0, not all 0

@@ -89,8 +89,8 @@ std::string sceneToToml(const scene::Scene& s, const std::string& header) {
   out << "[camera]\n";
   out << "projection = "
       << (c.projection == scene::Projection::Ortho ? "\"ortho\"" : "\"perspective\"") << "\n";
-  out << "eye = " << array(c.eye) << "\ncenter = " << array(c.center)
-      << "\nup = " << array(c.up) << "\n";
+  out << "eye = " << array(c.eye) << "\ncenter = " << array(c.center) << "\nup = " << array(c.up)
+      << "\n";
   out << "fov_y = " << number(c.fovY) << "\northo = " << array(c.ortho) << "\n";
   out << "near = " << number(c.zNear) << "\nfar = " << number(c.zFar) << "\n\n";
 
@@ -100,13 +100,13 @@ std::string sceneToToml(const scene::Scene& s, const std::string& header) {
   out << "two_side = " << (s.model.twoSide ? "true" : "false") << "\n";
   out << "color_control = "
       << (s.model.colorControl == scene::ColorControl::SeparateSpecular ? "\"separate_specular\""
-                                                                         : "\"single\"")
+                                                                        : "\"single\"")
       << "\n\n";
 
   out << "[render]\n";
   const scene::Shade sh = s.render.shade;
   out << "shade = "
-      << (sh == scene::Shade::Flat     ? "\"flat\""
+      << (sh == scene::Shade::Flat    ? "\"flat\""
           : sh == scene::Shade::Phong ? "\"phong\""
                                       : "\"smooth\"")
       << "\n";

@@ -18,9 +18,9 @@
 #include "scene/mesh.h"
 
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl2.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <chrono>
@@ -31,6 +31,12 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 namespace lightlab::window {
 namespace {
@@ -139,6 +145,14 @@ class Texture {
   int width_ = 0, height_ = 0;
 };
 
+// Workers yield the CPU to the UI thread (nice 10 for the calling thread only, Linux): on a
+// loaded machine the UI keeps its frames while a heavy scene renders behind it.
+void lowerThreadPriority() {
+#ifdef __linux__
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+#endif
+}
+
 // Running statistics of frame times.
 struct Series {
   double sum = 0, max = 0;
@@ -194,6 +208,7 @@ class Session {
   Session(const WindowOptions& options, GLFWwindow* window, WindowResult& result)
       : options_(options), window_(window), result_(result), editor_(options.scene) {
     view_ = options.view;
+    showKeys_ = options.showKeys;
     if (!options.watchPath.empty()) {
       std::error_code ec;
       watchedTime_ = std::filesystem::last_write_time(options.watchPath, ec);
@@ -221,7 +236,7 @@ class Session {
   void watchFile() {
     if (options_.watchPath.empty()) return;
     const auto now = Clock::now();
-    if (msBetween(lastWatch_, now) < 500) return;
+    if (msBetween(lastWatch_, now) < options_.watchIntervalMs) return;
     lastWatch_ = now;
     std::error_code ec;
     const auto time = std::filesystem::last_write_time(options_.watchPath, ec);
@@ -236,6 +251,8 @@ class Session {
     reloadError_.clear();
     scene::Scene s = *loaded.scene;
     s.image = editor_.state().scene.image;  // the window keeps its render size
+    s.name = editor_.state().scene.name;
+    s.sourcePath = editor_.state().scene.sourcePath;
     editor_.replaceScene(s);
     message("reloaded " + options_.watchPath);
   }
@@ -305,22 +322,25 @@ class Session {
     message(std::string("lights fixed to the ") + (anyEye ? "world" : "eye"));
   }
 
-  void exportAll() {
-    const std::string stem = exportStem(editor_.scene());
-    const std::string header =
-        "Exported by lightlab window from " +
-        (editor_.scene().sourcePath.empty() ? editor_.scene().name : editor_.scene().sourcePath) +
-        "\nLoad it with: lightlab window " + stem + ".toml";
-    std::string written;
-    if (std::string e = image::writeFileAtomic(stem + ".toml", sceneToToml(editor_.scene(), header));
+  void exportAll() { exportTo(exportStem(editor_.scene())); }
+
+  // <stem>.toml (loads back to this state) and <stem>.c (the calls of the picture shown, as
+  // `lightlab trace` writes them).
+  void exportTo(const std::string& stem) {
+    const std::string source =
+        editor_.scene().sourcePath.empty() ? editor_.scene().name : editor_.scene().sourcePath;
+    const std::string header = "Exported by lightlab window from " + source +
+                               "\nLoad it with: lightlab window " + stem + ".toml";
+    if (std::string e =
+            image::writeFileAtomic(stem + ".toml", sceneToToml(editor_.scene(), header));
         !e.empty()) {
       message("export failed: " + e);
       fail(WindowStatus::WriteFailed, e);
       return;
     }
-    written = stem + ".toml";
+    std::string written = stem + ".toml";
     if (lastTrace_) {
-      const std::string program = lastTrace_->toCProgram("lightlab window: " + stem);
+      const std::string program = lastTrace_->toCProgram("lightlab window " + source);
       if (std::string e = image::writeFileAtomic(stem + ".c", program); !e.empty()) {
         message("export failed: " + e);
         fail(WindowStatus::WriteFailed, e);
@@ -332,8 +352,8 @@ class Session {
   }
 
   std::string nextScreenshotPath() {
-    const std::string stem = "lightlab-" + (editor_.scene().name.empty() ? std::string("scene")
-                                                                          : editor_.scene().name);
+    const std::string stem =
+        "lightlab-" + (editor_.scene().name.empty() ? std::string("scene") : editor_.scene().name);
     for (int i = 1; i < 10000; ++i) {
       char name[32];
       std::snprintf(name, sizeof name, "-%03d.png", i);
@@ -361,8 +381,8 @@ class Session {
     const scene::Light& l = editor_.state().lights[0];
     const float angle = glm::radians(3.0f * float(frame));
     const float r = std::max(glm::length(glm::vec2(l.position)), 1.0f);
-    editor_.setLightPosition(0, glm::vec4(r * std::cos(angle), r * std::sin(angle), l.position.z,
-                                          l.position.w));
+    editor_.setLightPosition(
+        0, glm::vec4(r * std::cos(angle), r * std::sin(angle), l.position.z, l.position.w));
   }
 
   // Resizes and iconifies along the frames (tests: the window survives both).
@@ -401,7 +421,7 @@ class Session {
   std::filesystem::file_time_type watchedTime_{};
   Clock::time_point lastWatch_ = Clock::now();
   bool screenshotRequested_ = false, copyRequested_ = false, showKeys_ = false, panels_ = true;
-  std::optional<gl::CallTrace> lastTrace_;
+  std::shared_ptr<const gl::CallTrace> lastTrace_;  // the calls of the picture shown
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -446,6 +466,7 @@ class SceneOnlySession : public Session {
       lastY = y;
       if (in.scroll != 0) editor_.zoom(std::pow(1.1f, float(in.scroll)));
       in.scroll = 0;
+      if (options_.onFrame) options_.onFrame(frame);
       watchFile();
       if (options_.drag) scriptedDrag(frame);
 
@@ -470,7 +491,7 @@ class SceneOnlySession : public Session {
       }
       noteGlError(f.drawn.error);
       draws.add(f.drawMs);
-      lastTrace_ = f.drawn.trace;
+      lastTrace_ = std::make_shared<const gl::CallTrace>(f.drawn.trace);
       shownRevision = editor_.revision();
       if (request.readBack) {
         const std::string path = last && !options_.screenshot.empty() ? options_.screenshot
@@ -479,6 +500,7 @@ class SceneOnlySession : public Session {
         if (!path.empty()) writeScreenshot(f.color8, path);
         screenshotRequested_ = false;
       }
+      if (last && !options_.exportStem.empty()) exportTo(options_.exportStem);
       noteGlError(context->takeError());
       glfwSwapBuffers(window_);
       const double ms = msBetween(start, Clock::now());
@@ -521,7 +543,7 @@ class UiSession : public Session {
   // Results from the workers.
   void submitJobs();
   void takeResults();
-  void updateDiff();
+  void submitDiff();
   // Panels.
   void drawFrame(int width, int height);
   void controlsPanel(float x, float y, float w, float h);
@@ -541,15 +563,16 @@ class UiSession : public Session {
   std::unique_ptr<gl::SceneContext> sceneContext_;
   std::unique_ptr<LatestWorker<GlJob, GlResult>> glWorker_;
   std::unique_ptr<LatestWorker<ReferenceJob, ReferenceResult>> referenceWorker_;
+  std::unique_ptr<LatestWorker<DiffJob, DiffResult>> diffWorker_;
   std::uint64_t glSubmitted_ = 0, referenceSubmitted_ = 0;
+  std::uint64_t diffSubmitted_ = 0;
+  double diffScaleSubmitted_ = -1;
+  std::optional<DiffResult> diff_;
   std::optional<GlResult> gl_;
   std::optional<ReferenceResult> reference_;
   Texture glTexture_, referenceTexture_, diffTexture_;
-  std::uint64_t diffRevision_ = 0;
-  bool diffValid_ = false;
-  double maxInterior_ = 0, maxAll_ = 0;
-  int worstX_ = -1, worstY_ = -1;
-  int heatScale_ = 0;  // index into kHeatScales
+  bool diffValid_ = false;  // diff_ is of the pictures shown
+  int heatScale_ = 0;       // index into kHeatScales
   std::vector<std::string> listing_;
   std::vector<bool> changed_;
   std::size_t changedCount_ = 0;
@@ -566,8 +589,8 @@ struct HeatScale {
   double value;  // 0: the current maximum
 };
 constexpr HeatScale kHeatScales[] = {
-    {"auto: the interior maximum", 0},  {"1e-6", 1e-6}, {"1e-5", 1e-5},
-    {"1e-4", 1e-4}, {"1/255 (one 8-bit level)", 1.0 / 255.0}, {"0.1", 0.1}};
+    {"auto: the interior maximum", 0},        {"1e-6", 1e-6}, {"1e-5", 1e-5}, {"1e-4", 1e-4},
+    {"1/255 (one 8-bit level)", 1.0 / 255.0}, {"0.1", 0.1}};
 
 void UiSession::run() {
   // The scene's own GL context, on the GL worker thread (the UI never waits for a draw).
@@ -590,12 +613,21 @@ void UiSession::run() {
 
   gl::SceneContext* context = sceneContext_.get();
   glWorker_ = std::make_unique<LatestWorker<GlJob, GlResult>>(
-      [context](const GlJob& job) { return renderGlJob(*context, job); },
-      [] { glfwPostEmptyEvent(); }, [context] { context->makeCurrent(); },
+      [context, previous = std::vector<std::string>()](const GlJob& job) mutable {
+        return renderGlJob(*context, job, previous);
+      },
+      [] { glfwPostEmptyEvent(); },
+      [context] {
+        lowerThreadPriority();
+        context->makeCurrent();
+      },
       [] { glfwMakeContextCurrent(nullptr); });
   referenceWorker_ = std::make_unique<LatestWorker<ReferenceJob, ReferenceResult>>(
-      [](const ReferenceJob& job) { return renderReferenceJob(job); },
-      [] { glfwPostEmptyEvent(); });
+      [](const ReferenceJob& job) { return renderReferenceJob(job); }, [] { glfwPostEmptyEvent(); },
+      [] { lowerThreadPriority(); });
+  diffWorker_ = std::make_unique<LatestWorker<DiffJob, DiffResult>>(
+      [](const DiffJob& job) { return diffJob(job); }, [] { glfwPostEmptyEvent(); },
+      [] { lowerThreadPriority(); });
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -612,7 +644,7 @@ void UiSession::run() {
   std::ofstream log;
   if (!options_.timingLog.empty()) {
     log.open(options_.timingLog);
-    log << "frame,frame_ms,idle,gl_ms,reference_ms,revision\n";
+    log << "frame,frame_ms,idle,workers_busy,ui_draw_ms,swap_ms,gl_ms,reference_ms,revision\n";
   }
   for (int frame = 0; !glfwWindowShouldClose(window_); ++frame) {
     if (scripted() && frame >= options_.frames) break;
@@ -627,6 +659,9 @@ void UiSession::run() {
     in.events = 0;
     const auto start = Clock::now();
     if (options_.exercise) exercise(frame);
+    if (options_.onFrame) options_.onFrame(frame);
+    if (scripted() && options_.hoverX >= 0 && options_.hoverY >= 0)
+      glfwSetCursorPos(window_, options_.hoverX, options_.hoverY);
     if (options_.drag) scriptedDrag(frame);
     watchFile();
 
@@ -638,6 +673,9 @@ void UiSession::run() {
       const auto w = Clock::now();
       glWorker_->waitIdle();
       referenceWorker_->waitIdle();
+      takeResults();
+      submitDiff();
+      diffWorker_->waitIdle();
       waited = msBetween(w, Clock::now());
     }
     const bool hadGl = gl_.has_value(), hadRef = reference_.has_value();
@@ -656,9 +694,13 @@ void UiSession::run() {
     }
     if (!scripted() && settle <= 0) continue;
     --settle;
+    const bool workersBusy = glWorker_->busy() || referenceWorker_->busy() || diffWorker_->busy();
+    const auto uiStart = Clock::now();
     drawFrame(width, height);
+    const auto uiDrawn = Clock::now();
     if (editor_.revision() != before) settle = 3;
     const bool last = scripted() && frame + 1 == options_.frames;
+    if (last && !options_.exportStem.empty()) exportTo(options_.exportStem);
     if (screenshotRequested_ || (last && !options_.screenshot.empty())) {
       const std::string path =
           last && !options_.screenshot.empty() ? options_.screenshot : nextScreenshotPath();
@@ -667,15 +709,19 @@ void UiSession::run() {
     }
     for (GLenum e = uiGl_.glGetError(); e != GL_NO_ERROR; e = uiGl_.glGetError())
       noteGlError("UI context: " + gl::enumName(e));
+    const auto swapStart = Clock::now();
     glfwSwapBuffers(window_);
-    const double ms = msBetween(start, Clock::now()) - waited;
+    const auto end = Clock::now();
+    const double ms = msBetween(start, end) - waited;
     uiMs_ = ms;
     frames.add(ms);
-    const bool wasIdle = editor_.revision() == before && !newGl && !newRef;
+    // Idle: nothing edited, nothing new to show, and nothing rendering behind the UI.
+    const bool wasIdle = editor_.revision() == before && !newGl && !newRef && !workersBusy;
     (wasIdle ? idle : busy).add(ms);
     result_.report.frames = frame + 1;
     if (log.is_open()) {
-      log << frame << "," << ms << "," << (wasIdle ? 1 : 0) << ","
+      log << frame << "," << ms << "," << (wasIdle ? 1 : 0) << "," << (workersBusy ? 1 : 0) << ","
+          << msBetween(uiStart, uiDrawn) << "," << msBetween(swapStart, end) << ","
           << (newGl ? gl_->totalMs : 0.0) << "," << (newRef ? reference_->totalMs : 0.0) << ","
           << editor_.revision() << "\n";
     }
@@ -697,6 +743,7 @@ void UiSession::run() {
 
   glWorker_.reset();  // joins; the worker releases the scene context
   referenceWorker_.reset();
+  diffWorker_.reset();
   glTexture_.destroy(uiWindowGl_);
   referenceTexture_.destroy(uiWindowGl_);
   diffTexture_.destroy(uiWindowGl_);
@@ -737,13 +784,11 @@ void UiSession::takeResults() {
     if (!gl_->frame.error.empty()) noteGlError("scene context: " + gl_->frame.error);
     noteGlError(gl_->frame.drawn.error);
     if (gl_->frame.ok() && gl_->refusals.empty()) {
-      glTexture_.upload(uiWindowGl_, image::quantize(gl_->frame.color));
-      lastTrace_ = gl_->frame.drawn.trace;
-      std::vector<std::string> lines = splitLines(gl_->frame.drawn.trace.listing());
-      changed_ = changedLines(listing_, lines);
-      if (listing_.empty()) std::fill(changed_.begin(), changed_.end(), false);
+      glTexture_.upload(uiWindowGl_, gl_->display);
+      lastTrace_ = gl_->trace;
+      listing_ = gl_->listing;
+      changed_ = gl_->changed;
       changedCount_ = std::size_t(std::count(changed_.begin(), changed_.end(), true));
-      listing_ = std::move(lines);
       scrollToChange_ = changedCount_ > 0;
       listingCause_ = editor_.lastChange();
     }
@@ -751,59 +796,34 @@ void UiSession::takeResults() {
   if (std::optional<ReferenceResult> r = referenceWorker_->take()) {
     reference_ = std::move(*r);
     referenceTimes_.add(reference_->totalMs);
-    if (reference_->output && reference_->output->error.empty())
-      referenceTexture_.upload(uiWindowGl_, image::quantize(reference_->output->color));
+    if (!reference_->display.pixels.empty())
+      referenceTexture_.upload(uiWindowGl_, reference_->display);
   }
-  updateDiff();
+  if (std::optional<DiffResult> r = diffWorker_->take()) {
+    diff_ = std::move(*r);
+    if (!diff_->heatmap.pixels.empty()) diffTexture_.upload(uiWindowGl_, diff_->heatmap);
+  }
+  submitDiff();
+  diffValid_ = diff_ && gl_ && reference_ && diff_->revision == gl_->revision &&
+               diff_->revision == reference_->revision && !diff_->heatmap.pixels.empty() &&
+               diff_->scaleAsked == kHeatScales[heatScale_].value;
 }
 
-void UiSession::updateDiff() {
-  if (!gl_ || !reference_ || gl_->revision != reference_->revision || !reference_->output) {
-    diffValid_ = false;
+// The heatmap of the pictures shown, behind the UI too (it reads every pixel of both).
+void UiSession::submitDiff() {
+  if (!gl_ || !reference_ || gl_->revision != reference_->revision || !gl_->color ||
+      !reference_->output)
     return;
-  }
-  const std::uint64_t revision = gl_->revision * 16 + std::uint64_t(heatScale_);
-  if (diffValid_ && diffRevision_ == revision) return;
-  const image::Image& g = gl_->frame.color;
-  const reference::RenderOutput<float>& out = *reference_->output;
-  const image::Image& r = out.color;
-  if (g.width != r.width || g.height != r.height || g.empty()) {
-    diffValid_ = false;
-    return;
-  }
-  // Coverage from the reference on both sides: interior pixels are those more than a pixel
-  // from a silhouette, where rasterization cannot decide the difference.
-  compare::Coverage coverage;
-  coverage.width = g.width;
-  coverage.height = g.height;
-  coverage.reference.resize(out.object.size());
-  for (std::size_t i = 0; i < out.object.size(); ++i)
-    coverage.reference[i] = out.object[i] != reference::kNoObject ? 1 : 0;
-  coverage.gl = coverage.reference;
-  const std::vector<compare::PixelClass> classes = compare::classify(coverage);
-  maxInterior_ = maxAll_ = 0;
-  worstX_ = worstY_ = -1;
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      const float* a = g.at(x, y);
-      const float* b = r.at(x, y);
-      double d = 0;
-      for (int c = 0; c < 3; ++c) d = std::max(d, double(std::fabs(a[c] - b[c])));
-      maxAll_ = std::max(maxAll_, d);
-      if (classes[std::size_t(y) * std::size_t(g.width) + std::size_t(x)] ==
-              compare::PixelClass::Interior &&
-          d > maxInterior_) {
-        maxInterior_ = d;
-        worstX_ = x;
-        worstY_ = y;
-      }
-    }
-  }
-  const double scale =
-      kHeatScales[heatScale_].value > 0 ? kHeatScales[heatScale_].value : std::max(maxInterior_, 1e-9);
-  diffTexture_.upload(uiWindowGl_, compare::heatmap(g, r, classes, scale));
-  diffRevision_ = revision;
-  diffValid_ = true;
+  const double scale = kHeatScales[heatScale_].value;
+  if (diffSubmitted_ == gl_->revision && diffScaleSubmitted_ == scale) return;
+  DiffJob job;
+  job.revision = gl_->revision;
+  job.gl = gl_->color;
+  job.reference = reference_->output;
+  job.scale = scale;
+  diffWorker_->submit(std::move(job));
+  diffSubmitted_ = gl_->revision;
+  diffScaleSubmitted_ = scale;
 }
 
 void UiSession::drawFrame(int width, int height) {
@@ -815,10 +835,18 @@ void UiSession::drawFrame(int width, int height) {
 
   const float w = io.DisplaySize.x, h = io.DisplaySize.y;
   if (panels_) {
-    const float left = std::min(360.0f, w * 0.3f), right = std::min(430.0f, w * 0.33f);
+    // Controls on the left; the picture and, under it (beside it on a wide window), the calls.
+    const float left = std::min(360.0f, w * 0.3f);
     controlsPanel(0, 0, left, h);
-    viewPanel(left, 0, w - left - right, h);
-    listingPanel(w - right, 0, right, h);
+    if (w >= 1700) {
+      const float right = std::min(640.0f, w * 0.35f);
+      viewPanel(left, 0, w - left - right, h);
+      listingPanel(w - right, 0, right, h);
+    } else {
+      const float top = std::floor(h * 0.6f);
+      viewPanel(left, 0, w - left, top);
+      listingPanel(left, top, w - left, h - top);
+    }
   } else {
     viewPanel(0, 0, w, h);
   }
@@ -848,6 +876,7 @@ void UiSession::controlsPanel(float x, float y, float w, float h) {
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::Begin("Scene", nullptr, kPanelFlags);
+  ImGui::PushItemWidth(-110.0f);  // widgets right up to a column of labels
   const scene::Scene& s = editor_.scene();
   ImGui::TextWrapped("%s", s.info.title.empty() ? s.name.c_str() : s.info.title.c_str());
   if (!s.info.notice.empty()) {
@@ -904,7 +933,8 @@ void UiSession::controlsPanel(float x, float y, float w, float h) {
   }
   if (ImGui::CollapsingHeader("Shading", ImGuiTreeNodeFlags_DefaultOpen)) {
     const scene::Shade shade = s.render.shade;
-    if (ImGui::RadioButton("flat", shade == scene::Shade::Flat)) editor_.setShade(scene::Shade::Flat);
+    if (ImGui::RadioButton("flat", shade == scene::Shade::Flat))
+      editor_.setShade(scene::Shade::Flat);
     ImGui::SameLine();
     if (ImGui::RadioButton("smooth (Gouraud)", shade == scene::Shade::Smooth))
       editor_.setShade(scene::Shade::Smooth);
@@ -933,6 +963,7 @@ void UiSession::controlsPanel(float x, float y, float w, float h) {
     ImGui::Text("center (%.2f, %.2f, %.2f)", c.center.x, c.center.y, c.center.z);
     ImGui::TextWrapped("Drag the picture to orbit, wheel to zoom, R to reset.");
   }
+  ImGui::PopItemWidth();
   ImGui::End();
 }
 
@@ -955,8 +986,8 @@ void UiSession::lightPanel(int i) {
   if (ImGui::RadioButton("fixed to the world", world))
     editor_.setLightSpace(i, scene::LightSpace::World);
   glm::vec4 p = l.position;
-  if (ImGui::DragFloat4(directional ? "direction (x y z w)" : "position (x y z w)", &p.x, 0.02f,
-                        -1000.0f, 1000.0f, "%.2f", kClamp))
+  if (ImGui::DragFloat4(directional ? "direction" : "position", &p.x, 0.02f, -1000.0f, 1000.0f,
+                        "%.2f", kClamp))
     editor_.setLightPosition(i, p);
   glm::vec4 c = l.ambient;
   if (ImGui::ColorEdit4("ambient", &c.x, kColorFlags))
@@ -983,10 +1014,11 @@ void UiSession::lightPanel(int i) {
   ImGui::EndDisabled();
   ImGui::BeginDisabled(directional);
   glm::vec3 k = l.attenuation;
-  if (ImGui::DragFloat3("attenuation k0 k1 k2", &k.x, 0.005f, 0.0f, 100.0f, "%.3f", kClamp))
+  if (ImGui::DragFloat3("attenuation", &k.x, 0.005f, 0.0f, 100.0f, "%.3f", kClamp))
     editor_.setAttenuation(i, k);
   ImGui::EndDisabled();
-  if (directional) ImGui::TextDisabled("a directional light is not attenuated");
+  ImGui::TextDisabled(directional ? "x y z w; a directional light is not attenuated"
+                                  : "x y z w; attenuation 1 / (k0 + k1 d + k2 d^2)");
   ImGui::EndDisabled();
 }
 
@@ -1023,7 +1055,8 @@ void UiSession::objectPanel() {
     if (ImGui::BeginTabItem("back material")) {
       const scene::Object& o = s.objects[std::size_t(object_)];
       bool separate = o.back.has_value();
-      if (ImGui::Checkbox("own back material", &separate)) editor_.setSeparateBack(object_, separate);
+      if (ImGui::Checkbox("own back material", &separate))
+        editor_.setSeparateBack(object_, separate);
       if (!s.model.twoSide)
         ImGui::TextWrapped("Back faces use the front material unless two-sided lighting is on.");
       materialEditor(Face::Back);
@@ -1054,8 +1087,8 @@ void UiSession::objectPanel() {
     }
     case scene::MeshKind::Plane:
     case scene::MeshKind::Cube:
-      edited = ImGui::DragInt("divisions", &m.divisions, 0.1f, 1, scene::kMaxTessellation, "%d",
-                              kClamp);
+      edited =
+          ImGui::DragInt("divisions", &m.divisions, 0.1f, 1, scene::kMaxTessellation, "%d", kClamp);
       break;
   }
   if (edited) allObjects_ ? editor_.setAllTessellation(m) : editor_.setTessellation(object_, m);
@@ -1141,18 +1174,16 @@ void UiSession::viewPanel(float x, float y, float w, float h) {
   ImGui::SameLine();
   ImGui::TextDisabled("| UI %.1f ms", uiMs_);
   if (diffValid_) {
-    ImGui::Text("max |GL - reference|: %.3g interior, %.3g with edges", maxInterior_, maxAll_);
-    if (worstX_ >= 0) {
-      ImGui::SameLine();
-      ImGui::TextDisabled("(worst interior pixel %d, %d)", worstX_, worstY_);
-    }
+    ImGui::Text("max |GL - reference|: %.3g interior, %.3g with edges", diff_->maxInterior,
+                diff_->maxAll);
+    if (diff_->worstX >= 0)
+      ImGui::TextDisabled("worst interior pixel (%d, %d)", diff_->worstX, diff_->worstY);
   } else {
     ImGui::TextDisabled("max |GL - reference|: waiting for both renderers");
   }
   if (view_ == ViewMode::Diff && diffValid_) {
     // The colour bar of the heatmap: viridis from 0 to the scale.
-    const double scale = kHeatScales[heatScale_].value > 0 ? kHeatScales[heatScale_].value
-                                                            : std::max(maxInterior_, 1e-9);
+    const double scale = diff_->scale;
     ImDrawList* draw = ImGui::GetWindowDrawList();
     const ImVec2 at = ImGui::GetCursorScreenPos();
     const float barW = 200, barH = 10;
@@ -1204,13 +1235,20 @@ void UiSession::pictures(ImVec2 origin, ImVec2 area) {
 
 void UiSession::picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id) {
   ImGui::SetCursorScreenPos(at);
-  if (t.ready()) {
+  const bool refused = gl_ && !gl_->refusals.empty() && std::string(id) != "reference";
+  if (t.ready() && !refused) {
     ImGui::Image(t.id(), size);
   } else {
     ImGui::GetWindowDrawList()->AddRect(at, ImVec2(at.x + size.x, at.y + size.y),
                                         IM_COL32(90, 90, 90, 255));
     ImGui::SetCursorScreenPos(ImVec2(at.x + 8, at.y + 8));
-    ImGui::TextDisabled("%s: rendering...", id);
+    ImGui::PushTextWrapPos(at.x + size.x - 8);
+    if (refused)
+      ImGui::TextWrapped("GL refuses this scene (target = \"reference\"): %s",
+                         gl_->refusals.front().c_str());
+    else
+      ImGui::TextDisabled("%s: rendering...", id);
+    ImGui::PopTextWrapPos();
   }
   // The picture is a widget: dragging it orbits the camera (even past its edge), the wheel
   // zooms, and the hover shows the terms at the pixel.
@@ -1234,8 +1272,8 @@ void UiSession::hoverTooltip(int px, int py) {
   auto rgba = [](const char* what, const float* v) {
     ImGui::Text("%-10s %.7f %.7f %.7f %.3f", what, v[0], v[1], v[2], v[3]);
   };
-  if (gl_ && gl_->frame.ok() && gl_->frame.color.width > px && gl_->frame.color.height > py)
-    rgba("GL", gl_->frame.color.at(px, py));
+  if (gl_ && gl_->color && gl_->color->width > px && gl_->color->height > py)
+    rgba("GL", gl_->color->at(px, py));
   const bool fresh = reference_ && reference_->output && reference_->revision == editor_.revision();
   if (!fresh || reference_->output->color.width <= px || reference_->output->color.height <= py) {
     ImGui::TextDisabled("reference: computing...");
@@ -1260,13 +1298,12 @@ void UiSession::hoverTooltip(int px, int py) {
     return;
   }
   const glm::vec3 p = out.eyePosition[i], n = out.eyeNormal[i];
-  ImGui::Text("eye position (%.4f, %.4f, %.4f)  normal (%.4f, %.4f, %.4f)", p.x, p.y, p.z, n.x,
-              n.y, n.z);
+  ImGui::Text("eye position (%.4f, %.4f, %.4f)  normal (%.4f, %.4f, %.4f)", p.x, p.y, p.z, n.x, n.y,
+              n.z);
   try {
     const reference::LightingSetup<float> setup =
         reference::makeSetup<float>(reference_->scene, *reference_->prepared, object);
-    const reference::Terms<float> t =
-        reference::terms(setup, glm::vec4(p, 1.0f), n, back);
+    const reference::Terms<float> t = reference::terms(setup, glm::vec4(p, 1.0f), n, back);
     const std::vector<int> lights = reference::enabledLights(reference_->scene, object);
     ImGui::Separator();
     ImGui::TextDisabled("GL 2.1 §2.14.1 at this pixel's surface point, in float%s",
@@ -1330,7 +1367,8 @@ void UiSession::listingPanel(float x, float y, float w, float h) {
     const auto first = std::find(changed_.begin(), changed_.end(), true);
     if (first != changed_.end()) {
       const float target = float(first - changed_.begin()) * line;
-      if (target < ImGui::GetScrollY() || target > ImGui::GetScrollY() + ImGui::GetWindowHeight() - 2 * line)
+      if (target < ImGui::GetScrollY() ||
+          target > ImGui::GetScrollY() + ImGui::GetWindowHeight() - 2 * line)
         ImGui::SetScrollY(std::max(0.0f, target - 3 * line));
     }
     scrollToChange_ = false;
@@ -1343,9 +1381,12 @@ void UiSession::listingPanel(float x, float y, float w, float h) {
       if (hot) {
         const ImVec2 at = ImGui::GetCursorScreenPos();
         ImGui::GetWindowDrawList()->AddRectFilled(
-            at, ImVec2(at.x + ImGui::CalcTextSize(listing_[std::size_t(k)].c_str()).x + 16, at.y + line),
+            at,
+            ImVec2(at.x + ImGui::CalcTextSize(listing_[std::size_t(k)].c_str()).x + 16,
+                   at.y + line),
             IM_COL32(90, 75, 0, 255));
-        ImGui::TextColored(ImVec4(1.0f, 0.9f, 0.4f, 1.0f), "> %s", listing_[std::size_t(k)].c_str());
+        ImGui::TextColored(ImVec4(1.0f, 0.9f, 0.4f, 1.0f), "> %s",
+                           listing_[std::size_t(k)].c_str());
       } else {
         ImGui::Text("  %s", listing_[std::size_t(k)].c_str());
       }
@@ -1359,9 +1400,9 @@ void UiSession::keysWindow() {
   ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f),
                           ImGuiCond_Always, ImVec2(0.5f, 0.5f));
-  ImGui::Begin("Keys", &showKeys_,
-               ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse |
-                   ImGuiWindowFlags_NoMove);
+  ImGui::Begin(
+      "Keys", &showKeys_,
+      ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoMove);
   if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_SizingFixedFit)) {
     for (const auto& [key, what] : kKeyList) {
       ImGui::TableNextRow();
@@ -1404,8 +1445,8 @@ WindowResult runWindow(const WindowOptions& options) {
   glfwWindowHint(GLFW_RESIZABLE, options.noUi ? GLFW_FALSE : GLFW_TRUE);
   const int width = options.noUi ? options.scene.image.width : options.width;
   const int height = options.noUi ? options.scene.image.height : options.height;
-  const std::string title =
-      "lightlab window: " + (options.scene.name.empty() ? std::string("scene") : options.scene.name);
+  const std::string title = "lightlab window: " + (options.scene.name.empty() ? std::string("scene")
+                                                                              : options.scene.name);
   GLFWwindow* window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
   if (window == nullptr) {
     result.status = WindowStatus::NoDisplay;

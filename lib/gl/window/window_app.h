@@ -5,6 +5,7 @@
 
 #include "scene/scene.h"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,16 +15,25 @@ enum class ViewMode { Gl, Reference, SideBySide, Diff };
 
 struct WindowOptions {
   scene::Scene scene;
-  std::string watchPath;            // reloaded when this file changes on disk (empty: none)
-  int width = 1280, height = 720;   // the window with the UI
-  int frames = 0;                   // > 0: scripted, exits after this many frames
-  std::string screenshot;           // PNG of the last scripted frame (empty: none)
-  bool noUi = false;                // only the scene, drawn straight into a window of its size
+  std::string watchPath;           // reloaded when this file changes on disk (empty: none)
+  int width = 1280, height = 720;  // the window with the UI
+  int frames = 0;                  // > 0: scripted, exits after this many frames
+  std::string screenshot;          // PNG of the last scripted frame (empty: none)
+  bool noUi = false;               // only the scene, drawn straight into a window of its size
   ViewMode view = ViewMode::Gl;
   // Scripted measurements and tests:
-  bool drag = false;       // every frame, light 0's position moved as a drag of its widget would
-  bool exercise = false;   // resize the window (down to 1×1 and back) and iconify/restore it
-  std::string timingLog;   // CSV, one line per frame
+  bool drag = false;      // every frame, light 0's position moved as a drag of its widget would
+  bool exercise = false;  // resize the window (down to 1×1 and back) and iconify/restore it
+  std::string timingLog;  // CSV, one line per frame
+  // Scripted figures: the mouse put at this window position (x, y ≥ 0) from the first frame
+  // (the hover tooltip shows), and the key list open.
+  double hoverX = -1, hoverY = -1;
+  bool showKeys = false;
+  std::string exportStem;  // scripted: after the last frame, <stem>.toml and <stem>.c
+  // Tests: called at the start of every frame (e.g. to rewrite the watched file), and how
+  // often the file is checked.
+  std::function<void(int frame)> onFrame;
+  double watchIntervalMs = 500;
 };
 
 struct WindowReport {

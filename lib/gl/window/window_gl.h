@@ -24,9 +24,9 @@ namespace lightlab::gl {
   X(glGetTexLevelParameteriv)                \
   X(glScissor)
 
-#define LIGHTLAB_WINDOW_EXT_ENTRY_POINTS(X)                  \
-  X(glFramebufferTexture2D, PFNGLFRAMEBUFFERTEXTURE2DPROC)   \
-  X(glBlitFramebuffer, PFNGLBLITFRAMEBUFFERPROC)             \
+#define LIGHTLAB_WINDOW_EXT_ENTRY_POINTS(X)                \
+  X(glFramebufferTexture2D, PFNGLFRAMEBUFFERTEXTURE2DPROC) \
+  X(glBlitFramebuffer, PFNGLBLITFRAMEBUFFERPROC)           \
   X(glGetFramebufferAttachmentParameteriv, PFNGLGETFRAMEBUFFERATTACHMENTPARAMETERIVPROC)
 
 struct WindowApi {

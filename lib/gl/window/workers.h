@@ -4,6 +4,7 @@
 #pragma once
 
 #include "gl/window/scene_context.h"
+#include "image/image.h"
 #include "reference/renderer.h"
 #include "scene/prepared.h"
 #include "scene/scene.h"
@@ -113,12 +114,20 @@ struct GlJob {
 struct GlResult {
   std::uint64_t revision = 0;
   gl::Frame frame;
+  std::shared_ptr<const image::Image> color;   // frame.color, shared with the diff worker
+  std::shared_ptr<const gl::CallTrace> trace;  // frame.drawn.trace (its data blocks are big)
+  image::Image8 display;                       // the picture as the UI shows it (quantized)
+  std::vector<std::string> listing;            // trace.listing(), one call a line
+  std::vector<bool> changed;                   // per line: new since the worker's last render
   std::vector<std::string> refusals;  // why GL cannot draw the scene (target = "reference")
   double prepareMs = 0;               // scene::prepare: meshes and matrices
   double totalMs = 0;                 // prepare + draw + read back
 };
 
-GlResult renderGlJob(gl::SceneContext& context, const GlJob& job);
+// `previous`: the listing of the worker's last render, updated (the changed lines are
+// flagged against it).
+GlResult renderGlJob(gl::SceneContext& context, const GlJob& job,
+                     std::vector<std::string>& previous);
 
 struct ReferenceJob {
   std::uint64_t revision = 0;
@@ -131,9 +140,28 @@ struct ReferenceResult {
   scene::Scene scene;
   std::shared_ptr<const scene::PreparedScene> prepared;
   std::shared_ptr<const reference::RenderOutput<float>> output;
-  double totalMs = 0;  // prepare + render
+  image::Image8 display;  // output->color quantized, as the UI shows it
+  double totalMs = 0;     // prepare + render
 };
 
 ReferenceResult renderReferenceJob(const ReferenceJob& job);
+
+// |GL − reference| for the heatmap view: both images of one revision.
+struct DiffJob {
+  std::uint64_t revision = 0;
+  std::shared_ptr<const image::Image> gl;
+  std::shared_ptr<const reference::RenderOutput<float>> reference;
+  double scale = 0;  // the heatmap's top; 0: the interior maximum
+};
+
+struct DiffResult {
+  std::uint64_t revision = 0;
+  double scaleAsked = 0, scale = 0;
+  double maxInterior = 0, maxAll = 0;  // max over RGB of |GL − reference|
+  int worstX = -1, worstY = -1;        // the worst interior pixel, row 0 at the top
+  image::Image8 heatmap;               // empty when the sizes differ
+};
+
+DiffResult diffJob(const DiffJob& job);
 
 }  // namespace lightlab::window

@@ -1,0 +1,793 @@
+// The fast path's kernels (fast_kernels.h), included by fast_kernels_avx2.cpp (under
+// `#pragma GCC target("avx2,fma")`) and fast_kernels_generic.cpp, each defining LIGHTLAB_FAST_ISA
+// (the namespace of its build). Every operation is the scalar path's, in its order: the
+// comments name the function of lighting.h, transform.h or raster.h each block mirrors.
+// Nothing here calls glm or a standard template (see fast_kernels.h); the 8-lane type is GCC's
+// vector extension, which the baseline build lowers to SSE2.
+
+#ifndef LIGHTLAB_FAST_ISA
+#error "define LIGHTLAB_FAST_ISA (the namespace of this build) before including fast_kernels.inl"
+#endif
+
+namespace lightlab::reference::fast::LIGHTLAB_FAST_ISA {
+namespace {
+
+#define LL_INLINE inline __attribute__((always_inline))
+#define LL_INLINE_LAMBDA __attribute__((always_inline))
+
+using F8 = float __attribute__((vector_size(32)));
+using I8 = std::int32_t __attribute__((vector_size(32)));
+using U8 = std::uint32_t __attribute__((vector_size(32)));
+
+LL_INLINE F8 splat(float x) { return F8{x, x, x, x, x, x, x, x}; }
+LL_INLINE F8 load8(const float* p) {
+  F8 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+LL_INLINE void store8(float* p, F8 v) { __builtin_memcpy(p, &v, sizeof v); }
+
+LL_INLINE F8 sqrt8(F8 x) {  // IEEE square root, lane by lane
+#if LIGHTLAB_FAST_AVX2
+  return _mm256_sqrt_ps(x);
+#else
+  F8 r{};
+  for (int l = 0; l < 8; ++l) r[l] = __builtin_sqrtf(x[l]);
+  return r;
+#endif
+}
+LL_INLINE F8 fma8(F8 a, F8 b, F8 c) {  // llvmpipe's fmuladd, fused (std::fma)
+#if LIGHTLAB_FAST_AVX2
+  return _mm256_fmadd_ps(a, b, c);
+#else
+  F8 r{};
+  for (int l = 0; l < 8; ++l) r[l] = __builtin_fmaf(a[l], b[l], c[l]);
+  return r;
+#endif
+}
+LL_INLINE F8 maxZero8(F8 x) {  // ScalarOps::maxZero: x > 0 ? x : 0 (−0 and NaN give +0)
+  const F8 zero{};
+  return x > zero ? x : zero;
+}
+LL_INLINE F8 clampUnit8(F8 x) {  // ScalarOps::clampUnit: x > 0 ? (x < 1 ? x : 1) : 0
+  const F8 zero{}, one = splat(1.0f);
+  return x > zero ? (x < one ? x : one) : zero;
+}
+// dotGpu: ((z·z' + y·y') + x·x').
+LL_INLINE F8 dot8(F8 ax, F8 ay, F8 az, F8 bx, F8 by, F8 bz) {
+  return (az * bz + ay * by) + ax * bx;
+}
+
+// ScalarOps<float>::pow per lane where `active`: y = 0 gives 1 (0⁰ = 1), else glibc's powf, the
+// function the scalar path calls. Inactive lanes give 0.
+LL_INLINE F8 powWhere(I8 active, F8 x, float y, int lanes) {
+  F8 r{};
+  for (int l = 0; l < lanes; ++l)
+    if (active[l]) r[l] = y == 0.0f ? 1.0f : __builtin_powf(x[l], y);
+  return r;
+}
+
+// One bit per lane whose mask is set (lane 0 the lowest).
+LL_INLINE unsigned movemask8(I8 m) {
+#if LIGHTLAB_FAST_AVX2
+  return unsigned(_mm256_movemask_ps(reinterpret_cast<__m256>(m)));
+#else
+  unsigned bits = 0;
+  for (int l = 0; l < 8; ++l) bits |= (m[l] != 0 ? 1u : 0u) << l;
+  return bits;
+#endif
+}
+
+// snap (raster.cpp): (x − 0.5)·256 in float, then lrintf, which is cvtss2si to 64 bits, cut to
+// 32. cvtps2dq gives the same for every |value| < 2³¹ and 0x80000000 otherwise; those lanes
+// are redone as lrintf does them.
+LL_INLINE std::int32_t snapScalar(float scaled) {
+  return static_cast<std::int32_t>(_mm_cvtss_si64(_mm_set_ss(scaled)));
+}
+LL_INLINE void snap8(F8 window, std::int32_t* out, int lanes) {
+  const F8 scaled = (window - splat(0.5f)) * splat(kSubpixelOne);
+#if LIGHTLAB_FAST_AVX2
+  I8 r = reinterpret_cast<I8>(_mm256_cvtps_epi32(scaled));
+  for (int l = 0; l < lanes; ++l)
+    out[l] = r[l] == std::int32_t(0x80000000u) ? snapScalar(scaled[l]) : r[l];
+#else
+  for (int l = 0; l < lanes; ++l) out[l] = snapScalar(scaled[l]);
+#endif
+}
+
+// ---------------------------------------------------------------------------------------------
+// Vertex transform (transform.h, raster.cpp toWindow, clip.cpp clipMask), T = float.
+
+// transformColumns: ((x·c0 + y·c1) + z·c2) + c3, component r, m column-major.
+LL_INLINE F8 column8(const float* m, int r, F8 x, F8 y, F8 z) {
+  return ((x * splat(m[r]) + y * splat(m[4 + r])) + z * splat(m[8 + r])) + splat(m[12 + r]);
+}
+
+void transformFloat(const VertexStage<float>& stage, const float* positions, const float* normals,
+                    int count, WindowPoint* window, EyeBlock<float>& eye) {
+  eye.count = count;
+  for (int b = 0; b < kBlock; b += 8) {
+    const int lanes = count - b < 8 ? (count - b > 0 ? count - b : 0) : 8;
+    F8 x{}, y{}, z{}, nx{}, ny{}, nz{};
+    for (int l = 0; l < lanes; ++l) {
+      const float* p = positions + 3 * (b + l);
+      const float* n = normals + 3 * (b + l);
+      x[l] = p[0];
+      y[l] = p[1];
+      z[l] = p[2];
+      nx[l] = n[0];
+      ny[l] = n[1];
+      nz[l] = n[2];
+    }
+    if (lanes > 0) {
+      // clipPosition, toWindow: invW = 1/w, fma(x·invW, scale, translate).
+      const float* c = stage.clipFromObject;
+      const F8 cx = column8(c, 0, x, y, z), cy = column8(c, 1, x, y, z);
+      const F8 cz = column8(c, 2, x, y, z), cw = column8(c, 3, x, y, z);
+      const F8 invW = splat(1.0f) / cw;
+      const float* s = stage.viewportScale;
+      const float* t = stage.viewportTranslate;
+      const F8 wx = fma8(cx * invW, splat(s[0]), splat(t[0]));
+      const F8 wy = fma8(cy * invW, splat(s[1]), splat(t[1]));
+      const F8 wz = fma8(cz * invW, splat(s[2]), splat(t[2]));
+      // clipMask: x > w, 0 > x + w, y > w, 0 > y + w, 0 > z + w, z > w.
+      const F8 zero{};
+      const U8 mask = (reinterpret_cast<U8>(cx > cw) & 1u) |
+                      (reinterpret_cast<U8>(zero > cx + cw) & 2u) |
+                      (reinterpret_cast<U8>(cy > cw) & 4u) |
+                      (reinterpret_cast<U8>(zero > cy + cw) & 8u) |
+                      (reinterpret_cast<U8>(zero > cz + cw) & 16u) |
+                      (reinterpret_cast<U8>(cz > cw) & 32u);
+      std::int32_t sx[8], sy[8];
+      snap8(wx, sx, lanes);
+      snap8(wy, sy, lanes);
+      for (int l = 0; l < lanes; ++l) {
+        WindowPoint& w = window[b + l];
+        w.x = wx[l];
+        w.y = wy[l];
+        w.z = wz[l];
+        w.invW = invW[l];
+        w.sx = sx[l];
+        w.sy = sy[l];
+        w.mask = mask[l];
+        w.unused = 0;
+      }
+    }
+    // eyePosition<float>: the same column chain with the modelview.
+    const float* e = stage.eyeFromObject;
+    store8(eye.px + b, column8(e, 0, x, y, z));
+    store8(eye.py + b, column8(e, 1, x, y, z));
+    store8(eye.pz + b, column8(e, 2, x, y, z));
+    store8(eye.pw + b, column8(e, 3, x, y, z));
+    // eyeNormal: component c = dot3(n, column c of the inverse) = ((z·z' + y·y') + x·x'), then
+    // GL_NORMALIZE (v·(1/sqrt(v·v))) or GL_RESCALE_NORMAL (v·f).
+    const float* inv = stage.normalInverse;
+    F8 ex = dot8(nx, ny, nz, splat(inv[0]), splat(inv[1]), splat(inv[2]));
+    F8 ey = dot8(nx, ny, nz, splat(inv[3]), splat(inv[4]), splat(inv[5]));
+    F8 ez = dot8(nx, ny, nz, splat(inv[6]), splat(inv[7]), splat(inv[8]));
+    if (stage.normalMode == 2) {
+      const F8 inverseLength = splat(1.0f) / sqrt8(dot8(ex, ey, ez, ex, ey, ez));
+      ex = ex * inverseLength;
+      ey = ey * inverseLength;
+      ez = ez * inverseLength;
+    } else if (stage.normalMode == 1) {
+      const F8 f = splat(stage.rescale);
+      ex = ex * f;
+      ey = ey * f;
+      ez = ez * f;
+    }
+    store8(eye.nx + b, ex);
+    store8(eye.ny + b, ey);
+    store8(eye.nz + b, ez);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The lighting equation over 8 lanes (lighting.h, Lighting<float>::kernel and ::shade).
+
+struct Lanes {
+  F8 px, py, pz;  // V, dehomogenized
+  F8 nx, ny, nz;  // n, or −n for the back face
+  F8 hx, hy, hz;  // normalize(V), local viewer
+  int lanes;
+};
+struct Sums {
+  F8 c0[3];  // col0
+  F8 c1[3];  // col1 (separate specular)
+};
+
+constexpr bool positionalKind(int k) { return isPositional(static_cast<LightKind>(k)); }
+constexpr bool spotKind(int k) { return isSpot(static_cast<LightKind>(k)); }
+constexpr bool attenuatedKind(int k) { return isAttenuated(static_cast<LightKind>(k)); }
+
+// Lighting<float>::kernel<K, LocalViewer, Specular> on 8 lanes; `spec` is col0 or col1.
+template <int K, bool LocalViewer, bool Specular>
+void lightKernel(const BatchLight& light, const BatchSide& side, int s, const Lanes& v, F8* col0,
+                 F8* spec) {
+  constexpr bool kPositional = positionalKind(K);
+  constexpr bool kSpot = spotKind(K);
+  constexpr bool kAttenuated = attenuatedKind(K);
+  constexpr bool kFactor = kSpot || kAttenuated;
+
+  F8 vpx, vpy, vpz;  // VP, unit
+  F8 distanceSquared{}, rsq{};
+  if constexpr (kPositional) {
+    const F8 dx = splat(light.position[0]) - v.px;  // VP = P − V
+    const F8 dy = splat(light.position[1]) - v.py;
+    const F8 dz = splat(light.position[2]) - v.pz;
+    distanceSquared = dot8(dx, dy, dz, dx, dy, dz);
+    rsq = splat(1.0f) / sqrt8(distanceSquared);  // rsqrt: 1/sqrt
+    vpx = dx * rsq;
+    vpy = dy * rsq;
+    vpz = dz * rsq;
+  } else {
+    vpx = splat(light.direction[0]);
+    vpy = splat(light.direction[1]);
+    vpz = splat(light.direction[2]);
+  }
+
+  F8 att{};  // att_i·spot_i
+  if constexpr (kFactor) {
+    F8 spot{};
+    if constexpr (kSpot) {
+      if constexpr (kPositional) {
+        // spotFactor: d = dotGpu(−VP, ŝ); d ≥ cos ? pow(max(d, 0), e) : 0.
+        const F8 d = dot8(-vpx, -vpy, -vpz, splat(light.spotDirection[0]),
+                          splat(light.spotDirection[1]), splat(light.spotDirection[2]));
+        const I8 inside = d >= splat(light.cosCutoff);
+        spot = powWhere(inside, maxZero8(d), light.spotExponent, v.lanes);
+      } else {
+        spot = splat(light.directionalSpot);
+      }
+    }
+    if constexpr (kAttenuated) {
+      // distanceAttenuation: 1/((k2·d² + k1·d) + k0·(rsq·d)), d = sqrt(VP·VP).
+      const F8 d = sqrt8(distanceSquared);
+      const F8 rd = rsq * d;
+      const F8 distance = splat(1.0f) / ((splat(light.k[2]) * distanceSquared +
+                                          splat(light.k[1]) * d) +
+                                         splat(light.k[0]) * rd);
+      if constexpr (kSpot)
+        att = distance * spot;
+      else
+        att = distance;
+    } else {
+      att = spot;
+    }
+  }
+
+  const F8 nDotVP = dot8(v.nx, v.ny, v.nz, vpx, vpy, vpz);
+  F8 diffuse = maxZero8(nDotVP);
+  const float* ambient = light.ambient[s];
+  const float* diffuseProduct = light.diffuse[s];
+  if constexpr (kFactor) {
+    diffuse = diffuse * att;
+    for (int c = 0; c < 3; ++c) col0[c] = att * splat(ambient[c]) + col0[c];  // mad
+  } else {
+    for (int c = 0; c < 3; ++c) col0[c] = splat(ambient[c]) + col0[c];  // add
+  }
+  for (int c = 0; c < 3; ++c) col0[c] = diffuse * splat(diffuseProduct[c]) + col0[c];
+
+  if constexpr (Specular) {
+    F8 hx, hy, hz;  // ĥ
+    if constexpr (LocalViewer) {
+      const F8 ux = vpx - v.hx, uy = vpy - v.hy, uz = vpz - v.hz;  // VP − normalize(V)
+      const F8 r = splat(1.0f) / sqrt8(dot8(ux, uy, uz, ux, uy, uz));
+      hx = ux * r;
+      hy = uy * r;
+      hz = uz * r;
+    } else if constexpr (kPositional) {
+      const F8 zero{};
+      const F8 ux = vpx + zero, uy = vpy + zero, uz = vpz + splat(1.0f);  // VP + (0, 0, 1)
+      const F8 r = splat(1.0f) / sqrt8(dot8(ux, uy, uz, ux, uy, uz));
+      hx = ux * r;
+      hy = uy * r;
+      hz = uz * r;
+    } else {
+      hx = splat(light.halfInfinite[0]);
+      hy = splat(light.halfInfinite[1]);
+      hz = splat(light.halfInfinite[2]);
+    }
+    // f_i·(n ⊙ ĥ)^s: ifPositive(n·VP, pow(max(n·ĥ, 0), s)).
+    const I8 lit = nDotVP > F8{};
+    F8 power = powWhere(lit, maxZero8(dot8(v.nx, v.ny, v.nz, hx, hy, hz)), side.shininess,
+                        v.lanes);
+    if constexpr (kFactor) power = power * att;
+    const float* specularProduct = light.specular[s];
+    for (int c = 0; c < 3; ++c) spec[c] = power * splat(specularProduct[c]) + spec[c];
+  }
+}
+
+using LightKernel = void (*)(const BatchLight&, const BatchSide&, int, const Lanes&, F8*, F8*);
+
+template <int K>
+LightKernel pickFlags(bool localViewer, bool specular) {
+  if (!specular) return &lightKernel<K, false, false>;
+  return localViewer ? &lightKernel<K, true, true> : &lightKernel<K, false, true>;
+}
+
+LightKernel pickKernel(int kind, bool localViewer, bool specular) {
+  switch (static_cast<LightKind>(kind)) {
+    case LightKind::Directional:
+      return pickFlags<int(LightKind::Directional)>(localViewer, specular);
+    case LightKind::DirectionalSpot:
+      return pickFlags<int(LightKind::DirectionalSpot)>(localViewer, specular);
+    case LightKind::Positional:
+      return pickFlags<int(LightKind::Positional)>(localViewer, specular);
+    case LightKind::PositionalAttenuated:
+      return pickFlags<int(LightKind::PositionalAttenuated)>(localViewer, specular);
+    case LightKind::PositionalSpot:
+      return pickFlags<int(LightKind::PositionalSpot)>(localViewer, specular);
+    case LightKind::PositionalSpotAttenuated:
+      return pickFlags<int(LightKind::PositionalSpotAttenuated)>(localViewer, specular);
+  }
+  return &lightKernel<int(LightKind::Directional), false, false>;
+}
+
+// Lighting<float>::shade over a block: vertex() (side, dehomogenized V, ±n, normalize(V)),
+// the kernels light by light, finish() (clamp, alpha, secondary).
+void lightBlock(const BatchEquation& eq, const EyeBlock<float>& eye, bool backFace, float* out,
+                int stride) {
+  const int s = eq.twoSide && backFace ? 1 : 0;
+  const BatchSide& side = eq.sides[s];
+  LightKernel kernels[8];
+  for (int i = 0; i < eq.count; ++i)
+    kernels[i] = pickKernel(eq.lights[i].kind, eq.localViewer, eq.specular);
+  for (int b = 0; b < eye.count; b += 8) {
+    Lanes v;
+    v.lanes = eye.count - b < 8 ? eye.count - b : 8;
+    F8 px = load8(eye.px + b), py = load8(eye.py + b), pz = load8(eye.pz + b);
+    const F8 pw = load8(eye.pw + b);
+    // V as a point: scaled by 1/w where w != 1 (Lighting::vertex).
+    const I8 homogeneous = pw != splat(1.0f);
+    const F8 wInv = splat(1.0f) / pw;
+    px = homogeneous ? px * wInv : px;
+    py = homogeneous ? py * wInv : py;
+    pz = homogeneous ? pz * wInv : pz;
+    v.px = px;
+    v.py = py;
+    v.pz = pz;
+    v.nx = load8(eye.nx + b);
+    v.ny = load8(eye.ny + b);
+    v.nz = load8(eye.nz + b);
+    if (s == 1) {
+      v.nx = -v.nx;
+      v.ny = -v.ny;
+      v.nz = -v.nz;
+    }
+    if (eq.localViewer) {  // normalizeGpu(V)
+      const F8 r = splat(1.0f) / sqrt8(dot8(px, py, pz, px, py, pz));
+      v.hx = px * r;
+      v.hy = py * r;
+      v.hz = pz * r;
+    }
+    Sums sums;
+    for (int c = 0; c < 3; ++c) {
+      sums.c0[c] = splat(side.sceneColor[c]);
+      sums.c1[c] = F8{};
+    }
+    F8* spec = eq.separateSpecular ? sums.c1 : sums.c0;
+    for (int i = 0; i < eq.count; ++i) kernels[i](eq.lights[i], side, s, v, sums.c0, spec);
+    F8 r[4], g[4];
+    for (int c = 0; c < 3; ++c) r[c] = clampUnit8(sums.c0[c]);
+    for (int c = 0; c < 3; ++c) g[c] = clampUnit8(sums.c1[c]);
+    for (int l = 0; l < v.lanes; ++l) {
+      float* o = out + std::ptrdiff_t(b + l) * stride;
+      o[0] = r[0][l];
+      o[1] = r[1][l];
+      o[2] = r[2][l];
+      o[3] = side.alpha;
+      if (eq.separateSpecular) {
+        o[4] = g[0][l];
+        o[5] = g[1][l];
+        o[6] = g[2][l];
+        o[7] = 1.0f;
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Triangle setup and the pixels of one tile (raster.h/.cpp, renderer.cpp Rasterizer::triangle).
+
+template <class T>
+LL_INLINE T fmaT(T a, T b, T c) {  // fusedMultiplyAdd (raster.h)
+  if constexpr (sizeof(T) == sizeof(float)) {
+    return __builtin_fmaf(a, b, c);
+  } else if constexpr (sizeof(T) == sizeof(double)) {
+    return __builtin_fma(a, b, c);
+  } else {
+    return a * b + c;  // long double: x87 has no fused operation
+  }
+}
+template <class T>
+LL_INLINE T sqrtT(T x) {
+  if constexpr (sizeof(T) == sizeof(float)) {
+    return __builtin_sqrtf(x);
+  } else if constexpr (sizeof(T) == sizeof(double)) {
+    return __builtin_sqrt(x);
+  } else {
+    return __builtin_sqrtl(x);
+  }
+}
+
+// depthToUnorm24: clamp to [0, 1] (std::clamp: NaN stays NaN), ·(2²⁴ − 1) rounded, lrintf
+// (cvtss2si to 64 bits), cut to 32.
+LL_INLINE std::uint32_t depth24(float z) {
+  const float clamped = z < 0.0f ? 0.0f : (1.0f < z ? 1.0f : z);
+  const float scaled = clamped * 16777215.0f;
+  return static_cast<std::uint32_t>(_mm_cvtss_si64(_mm_set_ss(scaled)));
+}
+
+// toUnorm8: clamp (NaN and −0 to 0), ·255 rounded in T, nearbyint (ties to even).
+template <class T>
+LL_INLINE std::uint8_t unorm8(T x) {
+  const T clamped = x > T(0) ? (x < T(1) ? x : T(1)) : T(0);
+  const T scaled = clamped * T(255);
+  if constexpr (sizeof(T) == sizeof(float)) {
+    return static_cast<std::uint8_t>(_mm_cvtss_si32(_mm_set_ss(scaled)));
+  } else if constexpr (sizeof(T) == sizeof(double)) {
+    return static_cast<std::uint8_t>(_mm_cvtsd_si32(_mm_set_sd(scaled)));
+  } else {
+    return static_cast<std::uint8_t>(__builtin_nearbyintl(scaled));
+  }
+}
+
+// PlaneSetup / makePlane / Plane::at in T.
+template <class T>
+struct Setup {
+  T x0Center, y0Center, dx01Ooa, dy01Ooa, dx20Ooa, dy20Ooa;
+};
+template <class T>
+struct PlaneT {
+  T a0, dadx, dady;
+  LL_INLINE T at(T px, T py) const { return fmaT(dady, py, fmaT(dadx, px, a0)); }
+};
+template <class T>
+LL_INLINE Setup<T> planeSetup(const WindowPoint& v0, const WindowPoint& v1, const WindowPoint& v2) {
+  const T half = T(0.5);
+  Setup<T> s;
+  s.x0Center = T(v0.x) - half;
+  s.y0Center = T(v0.y) - half;
+  const T dx01 = T(v0.x) - T(v1.x), dy01 = T(v0.y) - T(v1.y);
+  const T dx20 = T(v2.x) - T(v0.x), dy20 = T(v2.y) - T(v0.y);
+  const T e = dx01 * dy20;
+  const T f = dy01 * dx20;
+  const T ooa = T(1) / (e - f);
+  s.dx01Ooa = dx01 * ooa;
+  s.dy01Ooa = dy01 * ooa;
+  s.dx20Ooa = dx20 * ooa;
+  s.dy20Ooa = dy20 * ooa;
+  return s;
+}
+template <class T>
+LL_INLINE PlaneT<T> plane(const Setup<T>& s, T a0, T a1, T a2) {
+  const T da01 = a0 - a1;
+  const T da20 = a2 - a0;
+  PlaneT<T> p;
+  p.dadx = da01 * s.dy20Ooa - da20 * s.dy01Ooa;
+  p.dady = da20 * s.dx01Ooa - da01 * s.dx20Ooa;
+  p.a0 = a0 - (p.dadx * s.x0Center + p.dady * s.y0Center);
+  return p;
+}
+
+#ifdef LIGHTLAB_FAST_COUNTERS
+}  // namespace
+std::size_t gScanned, gCovered, gPassed, gSetups, gRows, gCalls;
+namespace {
+#endif
+template <class T>
+std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, Tile<T>& tile) {
+#ifdef LIGHTLAB_FAST_COUNTERS
+  ++gCalls;
+#endif
+  // snapTriangle, setupTriangle: area in fixed point, turned when negative (v0 ↔ v1).
+  std::int64_t X[3] = {tri.v[0].window->sx, tri.v[1].window->sx, tri.v[2].window->sx};
+  std::int64_t Y[3] = {tri.v[0].window->sy, tri.v[1].window->sy, tri.v[2].window->sy};
+  std::int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
+  if (area == 0) return 0;
+  const bool ccwIsFront = cfg.yDown;
+  int order[3] = {0, 1, 2};
+  bool front = ccwIsFront;
+  if (area < 0) {
+    std::int64_t t = X[0];
+    X[0] = X[1];
+    X[1] = t;
+    t = Y[0];
+    Y[0] = Y[1];
+    Y[1] = t;
+    order[0] = 1;
+    order[1] = 0;
+    front = !ccwIsFront;
+  }
+  if ((cfg.cull == CullMode::Back && !front) || (cfg.cull == CullMode::Front && front)) return 0;
+
+  // setupEdges: E = c − dcdx·256·px + dcdy·256·py > 0, the tie bias in c.
+  const bool bottomEdgeRule = cfg.yDown;
+  std::int64_t c[3], dcdx[3], dcdy[3];
+  for (int i = 0; i < 3; ++i) {
+    const int j = i == 2 ? 0 : i + 1;
+    dcdx[i] = Y[i] - Y[j];
+    dcdy[i] = X[i] - X[j];
+    c[i] = dcdx[i] * X[i] - dcdy[i] * Y[i];
+    if (dcdx[i] < 0) {
+      ++c[i];
+    } else if (dcdx[i] == 0) {
+      if (bottomEdgeRule ? dcdy[i] < 0 : dcdy[i] > 0) ++c[i];
+    }
+  }
+  const std::int64_t adj = bottomEdgeRule ? 1 : 0;
+  const std::int64_t minX = X[0] < X[1] ? (X[0] < X[2] ? X[0] : X[2]) : (X[1] < X[2] ? X[1] : X[2]);
+  const std::int64_t maxX = X[0] > X[1] ? (X[0] > X[2] ? X[0] : X[2]) : (X[1] > X[2] ? X[1] : X[2]);
+  const std::int64_t minY = Y[0] < Y[1] ? (Y[0] < Y[2] ? Y[0] : Y[2]) : (Y[1] < Y[2] ? Y[1] : Y[2]);
+  const std::int64_t maxY = Y[0] > Y[1] ? (Y[0] > Y[2] ? Y[0] : Y[2]) : (Y[1] > Y[2] ? Y[1] : Y[2]);
+  // The box (setupEdges), cut to the tile (which lies inside the framebuffer).
+  std::int64_t bx0 = minX >> kSubpixelBits, bx1 = (maxX - 1) >> kSubpixelBits;
+  std::int64_t by0 = (minY + adj) >> kSubpixelBits, by1 = (maxY - 1 + adj) >> kSubpixelBits;
+  if (bx1 < bx0 || by1 < by0) return 0;  // setupTriangle: an empty box draws nothing
+  if (bx0 < tile.x0) bx0 = tile.x0;
+  if (by0 < tile.y0) by0 = tile.y0;
+  if (bx1 > tile.x1 - 1) bx1 = tile.x1 - 1;
+  if (by1 > tile.y1 - 1) by1 = tile.y1 - 1;
+  if (bx1 < bx0 || by1 < by0) return 0;
+
+#ifdef LIGHTLAB_FAST_COUNTERS
+  ++gSetups;
+  gRows += by1 - by0 + 1;
+#endif
+  const VertexRef<T>* v[3] = {&tri.v[order[0]], &tri.v[order[1]], &tri.v[order[2]]};
+  const WindowPoint& w0 = *v[0]->window;
+  const WindowPoint& w1 = *v[1]->window;
+  const WindowPoint& w2 = *v[2]->window;
+  const int side = cfg.twoSide && !front ? 1 : 0;  // lp_twoside
+  const std::ptrdiff_t sideOffset = std::ptrdiff_t(side) * cfg.colourSideStride;
+
+  // The planes, set up at the first covered pixel: many calls cover none (slivers, and the
+  // part of a triangle's box in a tile the triangle does not reach).
+  bool planesReady = false;
+  PlaneT<float> zPlane{};
+  PlaneT<T> wPlane{};
+  PlaneT<T> color[8];
+  PlaneT<T> surface[6];
+  T flatColor[4] = {T(0), T(0), T(0), T(0)};
+  const int colorPlanes = cfg.separate ? 8 : 4;
+  const bool needW = cfg.smooth || cfg.keepSurface;
+  // 1/w of every pixel is exactly 1 when the three 1/w are (ortho): the plane of 1/w is then
+  // a0 = 1 with slopes ±0, so fma(±0, py, fma(±0, px, 1)) = 1, 1/1 = 1, and a·1 = a.
+  bool unitW = false;
+  auto setUpPlanes = [&] {
+    planesReady = true;
+    // Depth: the float plane of the window z.
+    const Setup<float> geometry = planeSetup<float>(w0, w1, w2);
+    zPlane = plane<float>(geometry, w0.z, w1.z, w2.z);
+    // Attributes in T from the same float positions.
+    Setup<T> s;
+    if constexpr (sizeof(T) == sizeof(float))
+      s = geometry;
+    else
+      s = planeSetup<T>(w0, w1, w2);
+    const T invW[3] = {T(w0.invW), T(w1.invW), T(w2.invW)};
+    const bool finite = s.dx01Ooa - s.dx01Ooa == T(0) && s.dy01Ooa - s.dy01Ooa == T(0) &&
+                        s.dx20Ooa - s.dx20Ooa == T(0) && s.dy20Ooa - s.dy20Ooa == T(0) &&
+                        s.x0Center - s.x0Center == T(0) && s.y0Center - s.y0Center == T(0);
+    unitW = finite && invW[0] == T(1) && invW[1] == T(1) && invW[2] == T(1);
+    if (needW && !unitW) wPlane = plane<T>(s, invW[0], invW[1], invW[2]);
+    if (cfg.smooth) {
+      const T* a0 = v[0]->colour + sideOffset;
+      const T* a1 = v[1]->colour + sideOffset;
+      const T* a2 = v[2]->colour + sideOffset;
+      for (int k = 0; k < colorPlanes; ++k)
+        color[k] = plane<T>(s, a0[k] * invW[0], a1[k] * invW[1], a2[k] * invW[2]);
+    }
+    if (cfg.keepSurface) {
+      for (int k = 0; k < 6; ++k)
+        surface[k] = plane<T>(s, v[0]->surface[k] * invW[0], v[1]->surface[k] * invW[1],
+                              v[2]->surface[k] * invW[2]);
+    }
+    if (cfg.flat) {
+      const T* p = tri.provoking + sideOffset;  // fragmentColor(provoking.color[side])
+      if (cfg.separate) {
+        flatColor[0] = p[0] + p[4];
+        flatColor[1] = p[1] + p[5];
+        flatColor[2] = p[2] + p[6];
+        flatColor[3] = p[3];
+      } else {
+        for (int k = 0; k < 4; ++k) flatColor[k] = p[k];
+      }
+    }
+  };
+
+  std::size_t fragments = 0;
+  // One covered pixel: the depth test, then what the fragment writes (Rasterizer::triangle).
+  auto fragment = [&](int px, int py) LL_INLINE_LAMBDA {
+    const int ti = (py - tile.y0) * kTileSize + (px - tile.x0);
+    const float pxF = float(px), pyF = float(py);
+    const std::uint32_t z = depth24(zPlane.at(pxF, pyF));
+    if (cfg.depthTest) {
+      if (!(z < tile.depth[ti])) return;  // GL_LESS
+      tile.depth[ti] = z;
+    }
+    ++fragments;
+    tile.object[ti] = tri.object;
+    if (cfg.writeTriangle) tile.triangle[ti] = tri.meshTriangle;
+    if (cfg.writeFacing) tile.frontFacing[ti] = front ? 1 : 0;
+    const T pxT = T(px), pyT = T(py);
+    T oneOverW = T(1);
+    if (needW && !unitW) oneOverW = T(1) / wPlane.at(pxT, pyT);
+    T* out = tile.colour + std::ptrdiff_t(ti) * 4;
+    if (cfg.flat) {
+      for (int k = 0; k < 4; ++k) out[k] = flatColor[k];
+    } else if (cfg.smooth) {
+      T p[8];
+      if (unitW) {
+        for (int k = 0; k < colorPlanes; ++k) p[k] = color[k].at(pxT, pyT);
+      } else {
+        for (int k = 0; k < colorPlanes; ++k) p[k] = color[k].at(pxT, pyT) * oneOverW;
+      }
+      if (cfg.separate) {
+        out[0] = p[0] + p[4];
+        out[1] = p[1] + p[5];
+        out[2] = p[2] + p[6];
+        out[3] = p[3];
+      } else {
+        for (int k = 0; k < 4; ++k) out[k] = p[k];
+      }
+    }
+    if (cfg.keepSurface) {
+      T q[6];
+      for (int k = 0; k < 6; ++k) q[k] = surface[k].at(pxT, pyT) * oneOverW;
+      // normalizeVector: v·(1/sqrt(dot3(v, v))), dot3 ((z·z + y·y) + x·x).
+      const T inverseLength = T(1) / sqrtT((q[5] * q[5] + q[4] * q[4]) + q[3] * q[3]);
+      T* o = tile.surface + std::ptrdiff_t(ti) * 6;
+      o[0] = q[0];
+      o[1] = q[1];
+      o[2] = q[2];
+      o[3] = q[3] * inverseLength;
+      o[4] = q[4] * inverseLength;
+      o[5] = q[5] * inverseLength;
+    }
+  };
+
+  // Coverage: E_i(px, py) = c_i − dcdx_i·256·px + dcdy_i·256·py > 0 for the three edges, exact
+  // integers. Where every value over the box (linear, so bounded by its corners, the last
+  // 8-pixel group included) is within ±2²⁹, 8 pixels at a time in 32 bits; else one at a time
+  // in 64.
+  const std::int64_t kOne = std::int64_t(1) << kSubpixelBits;
+  std::int64_t stepX[3], stepY[3], origin[3];  // origin: E at (bx0, by0)
+  for (int i = 0; i < 3; ++i) {
+    stepX[i] = dcdx[i] * kOne;
+    stepY[i] = dcdy[i] * kOne;
+    origin[i] = c[i] - stepX[i] * bx0 + stepY[i] * by0;
+  }
+  const std::int64_t columns = bx1 - bx0 + 1;
+  const std::int64_t groups = (columns + 7) / 8;
+  const std::int64_t lastX = groups * 8 - 1, lastY = by1 - by0;
+  bool narrow = true;
+  constexpr std::int64_t kLimit = std::int64_t(1) << 29;
+  for (int i = 0; i < 3 && narrow; ++i) {
+    const std::int64_t corners[4] = {origin[i], origin[i] - stepX[i] * lastX,
+                                     origin[i] + stepY[i] * lastY,
+                                     origin[i] - stepX[i] * lastX + stepY[i] * lastY};
+    for (std::int64_t e : corners) narrow = narrow && e < kLimit && e > -kLimit;
+  }
+#ifdef LIGHTLAB_FAST_COUNTERS
+  if (narrow) ++gPassed; else ++gScanned;
+#endif
+  if (narrow) {
+    const I8 lane{0, 1, 2, 3, 4, 5, 6, 7};
+    I8 laneStep[3];
+    for (int i = 0; i < 3; ++i) laneStep[i] = lane * std::int32_t(stepX[i]);
+    for (std::int64_t y = 0; y <= lastY; ++y) {
+      const int py = int(by0 + y);
+      for (std::int64_t g = 0; g < groups; ++g) {
+        std::int32_t base[3];
+        for (int i = 0; i < 3; ++i)
+          base[i] = std::int32_t(origin[i] + stepY[i] * y - stepX[i] * (8 * g));
+        const I8 zero{};
+        const I8 inside = ((I8{} + base[0] - laneStep[0]) > zero) &
+                          ((I8{} + base[1] - laneStep[1]) > zero) &
+                          ((I8{} + base[2] - laneStep[2]) > zero);
+        unsigned bits = movemask8(inside);
+        const std::int64_t remaining = columns - 8 * g;
+        if (remaining < 8) bits &= (1u << remaining) - 1u;
+        if (bits == 0) continue;
+        if (!planesReady) setUpPlanes();
+        const int px0 = int(bx0 + 8 * g);
+        do {
+          const int b = __builtin_ctz(bits);
+          bits &= bits - 1;
+#ifdef LIGHTLAB_FAST_COUNTERS
+          ++gCovered;
+#endif
+          fragment(px0 + b, py);
+        } while (bits != 0);
+      }
+    }
+  } else {
+    for (std::int64_t py = by0; py <= by1; ++py) {
+      std::int64_t e[3];
+      for (int i = 0; i < 3; ++i) e[i] = c[i] - stepX[i] * bx0 + stepY[i] * py;
+      for (std::int64_t px = bx0; px <= bx1; ++px) {
+        const bool covered = (e[0] > 0) & (e[1] > 0) & (e[2] > 0);
+        e[0] -= stepX[0];
+        e[1] -= stepX[1];
+        e[2] -= stepX[2];
+        if (!covered) continue;
+        if (!planesReady) setUpPlanes();
+        fragment(int(px), int(py));
+      }
+    }
+  }
+  return fragments;
+}
+
+// The finished tile into the image (float or RGBA8 as llvmpipe stores it) and the buffers kept.
+template <class T>
+void writeTile(const Tile<T>& tile, const TileOutput<T>& out) {
+  const int width = tile.x1 - tile.x0;
+  for (int py = tile.y0; py < tile.y1; ++py) {
+    const int imageRow = out.yDown ? py : out.height - 1 - py;
+    const std::size_t base = std::size_t(imageRow) * std::size_t(out.width) + std::size_t(tile.x0);
+    const int t0 = (py - tile.y0) * kTileSize;
+    const T* c = tile.colour + std::ptrdiff_t(t0) * 4;
+    float* color = out.color + base * 4;
+    if (out.rgba8) {
+      std::uint8_t* color8 = out.color8 + base * 4;
+      for (int k = 0; k < width * 4; ++k) {
+        const std::uint8_t q = unorm8<T>(c[k]);
+        color8[k] = q;
+        color[k] = static_cast<float>(q) / 255.0f;
+      }
+    } else {
+      for (int k = 0; k < width * 4; ++k) color[k] = static_cast<float>(c[k]);
+    }
+    if (out.colorT)
+      for (int k = 0; k < width * 4; ++k) out.colorT[base * 4 + std::size_t(k)] = c[k];
+    if (out.object)
+      __builtin_memcpy(out.object + base, tile.object + t0, std::size_t(width) * 4);
+    if (out.triangle)
+      __builtin_memcpy(out.triangle + base, tile.triangle + t0, std::size_t(width) * 4);
+    if (out.frontFacing)
+      __builtin_memcpy(out.frontFacing + base, tile.frontFacing + t0, std::size_t(width));
+    if (out.depth) __builtin_memcpy(out.depth + base, tile.depth + t0, std::size_t(width) * 4);
+    if (out.eyePosition && tile.surface) {
+      for (int x = 0; x < width; ++x) {
+        const T* s = tile.surface + std::ptrdiff_t(t0 + x) * 6;
+        T* p = out.eyePosition + (base + std::size_t(x)) * 3;
+        T* n = out.eyeNormal + (base + std::size_t(x)) * 3;
+        p[0] = s[0];
+        p[1] = s[1];
+        p[2] = s[2];
+        n[0] = s[3];
+        n[1] = s[4];
+        n[2] = s[5];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+template <class T>
+Kernels<T> kernels() {
+  Kernels<T> k;
+  k.raster = &rasterTriangle<T>;
+  k.writeTile = &writeTile<T>;
+  if constexpr (sizeof(T) == sizeof(float)) {
+    k.transform = &transformFloat;
+    k.light = &lightBlock;
+  }
+#if LIGHTLAB_FAST_AVX2
+  k.vectorized = true;
+#endif
+  return k;
+}
+
+template Kernels<float> kernels<float>();
+template Kernels<double> kernels<double>();
+template Kernels<long double> kernels<long double>();
+
+#undef LL_INLINE
+#undef LL_INLINE_LAMBDA
+
+}  // namespace lightlab::reference::fast::LIGHTLAB_FAST_ISA
