@@ -392,17 +392,17 @@ struct SceneStudy {
   std::vector<Variant> variants;
 };
 
-// Marks the points no other point beats in both time and error.
-template <class P, class Time, class Error>
-void markPareto(std::vector<P*>& points, Time&& time, Error&& error) {
+// Marks (flag(p) = true) the points no other point beats in both time and error.
+template <class P, class Time, class Error, class Flag>
+void markPareto(std::vector<P*>& points, Time&& time, Error&& error, Flag&& flag) {
   for (P* p : points) {
-    p->pareto = true;
+    flag(*p) = true;
     for (const P* q : points) {
       if (q == p) continue;
       const bool noWorse = time(*q) <= time(*p) && error(*q) <= error(*p);
       const bool better = time(*q) < time(*p) || error(*q) < error(*p);
       if (noWorse && better) {
-        p->pareto = false;
+        flag(*p) = false;
         break;
       }
     }
@@ -541,7 +541,8 @@ SceneStudy studyScene(const scene::Scene& s, const std::string& arg, const std::
     if (v.ran && !v.truth) points.push_back(&v);
   markPareto(
       points, [](const Variant& v) { return v.time(); },
-      [](const Variant& v) { return v.error.maxAbs; });
+      [](const Variant& v) { return v.error.maxAbs; },
+      [](Variant& v) -> bool& { return v.pareto; });
   return st;
 }
 
@@ -554,12 +555,18 @@ struct ShadingPoint {
   std::size_t triangles = 0;
   Timing timing;
   double interpolation = 0;  // GL phong: of each frame, the surface interpolation (median)
-  double maxLevels = 0, meanLevels = 0;
-  std::size_t pixels = 0, coverageDiffers = 0, misses = 0;
-  bool ran = false, pareto = false;
+  // In 8-bit levels, over the RGB of the pixels both cover: kMax the largest, kInterior the
+  // largest away from the silhouettes (the pixel and its 8 neighbours covered by both), kMean.
+  std::array<double, 3> error{};
+  std::array<bool, 3> pareto{};
+  std::size_t pixels = 0, interiorPixels = 0, coverageDiffers = 0, misses = 0;
+  bool ran = false;
   std::string why;
   double time() const { return timing.median(); }
 };
+
+enum Metric { kMax = 0, kInterior = 1, kMean = 2 };
+const char* kMetricNames[] = {"max error", "max error away from the silhouette", "mean error"};
 
 struct ShadingStudy {
   std::string error, glRenderer, scene;
@@ -676,20 +683,33 @@ ShadingStudy studyShading(const StudyArgs& a, Progress& progress) {
   const bool haveGl = created.backend != nullptr;
   created.backend.reset();  // each point creates its own (runGl)
 
+  const int side = a.shadingSize;
   auto levelsError = [&](ShadingPoint& p, auto&& covered, auto&& level) {
-    long double sum = 0;
-    for (std::size_t i = 0; i < exact.covered.size(); ++i) {
+    std::vector<std::uint8_t> both(exact.covered.size());
+    for (std::size_t i = 0; i < both.size(); ++i) {
       const bool c = covered(i);
       if (c != (exact.covered[i] != 0)) ++p.coverageDiffers;
-      if (!c || !exact.covered[i]) continue;
-      ++p.pixels;
-      for (int k = 0; k < 3; ++k) {
-        const double d = std::abs(int(level(i, k)) - int(exact.levels[i][std::size_t(k)]));
-        sum += d;
-        p.maxLevels = std::max(p.maxLevels, d);
-      }
+      both[i] = c && exact.covered[i];
     }
-    if (p.pixels) p.meanLevels = double(sum / (long double)(3 * p.pixels));
+    long double sum = 0;
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        const std::size_t i = std::size_t(y) * std::size_t(side) + std::size_t(x);
+        if (!both[i]) continue;
+        bool interior = x > 0 && y > 0 && x + 1 < side && y + 1 < side;
+        for (int dy = -1; dy <= 1 && interior; ++dy)
+          for (int dx = -1; dx <= 1 && interior; ++dx)
+            interior = both[std::size_t(y + dy) * std::size_t(side) + std::size_t(x + dx)] != 0;
+        ++p.pixels;
+        p.interiorPixels += interior ? 1 : 0;
+        for (int k = 0; k < 3; ++k) {
+          const double d = std::abs(int(level(i, k)) - int(exact.levels[i][std::size_t(k)]));
+          sum += d;
+          p.error[kMax] = std::max(p.error[kMax], d);
+          if (interior) p.error[kInterior] = std::max(p.error[kInterior], d);
+        }
+      }
+    if (p.pixels) p.error[kMean] = double(sum / (long double)(3 * p.pixels));
   };
 
   for (int slices : a.slices) {
@@ -751,9 +771,11 @@ ShadingStudy studyShading(const StudyArgs& a, Progress& progress) {
   std::vector<ShadingPoint*> ran;
   for (ShadingPoint& p : st.points)
     if (p.ran) ran.push_back(&p);
-  markPareto(
-      ran, [](const ShadingPoint& p) { return p.time(); },
-      [](const ShadingPoint& p) { return p.maxLevels; });
+  for (int m : {kMax, kInterior, kMean})
+    markPareto(
+        ran, [](const ShadingPoint& p) { return p.time(); },
+        [m](const ShadingPoint& p) { return p.error[std::size_t(m)]; },
+        [m](ShadingPoint& p) -> bool& { return p.pareto[std::size_t(m)]; });
   return st;
 }
 
@@ -764,7 +786,7 @@ struct Fastest {
   std::map<std::string, const ShadingPoint*> perSeries;  // "renderer method" → fastest
 };
 
-std::vector<Fastest> fastest(const ShadingStudy& st, bool useMax,
+std::vector<Fastest> fastest(const ShadingStudy& st, Metric metric,
                              const std::vector<double>& thresholds) {
   std::vector<Fastest> out;
   for (double t : thresholds) {
@@ -772,8 +794,7 @@ std::vector<Fastest> fastest(const ShadingStudy& st, bool useMax,
     f.threshold = t;
     for (const ShadingPoint& p : st.points) {
       if (!p.ran) continue;
-      const double e = useMax ? p.maxLevels : p.meanLevels;
-      if (e > t) continue;
+      if (p.error[std::size_t(metric)] > t) continue;
       const std::string key = p.renderer + " " + p.method;
       auto& s = f.perSeries[key];
       if (!s || p.time() < s->time()) s = &p;
@@ -948,8 +969,46 @@ std::string sceneSection(const SceneStudy& st) {
   return h.str();
 }
 
-std::string shadingSection(const ShadingStudy& st, const std::vector<Fastest>& byMax,
-                           const std::vector<Fastest>& byMean) {
+const std::array<std::vector<double>, 3> kThresholds{
+    {{64, 32, 16, 8, 4, 2, 1}, {32, 16, 8, 4, 2, 1}, {8, 4, 2, 1, 0.5, 0.25}}};
+
+std::string methodName(const std::string& m) {
+  return m == "gouraud" ? "Gouraud" : m == "phong" ? "Phong" : "flat";
+}
+
+// The answer in words, per threshold: the fastest point, then each method's cheapest (any
+// renderer), or that it does not get there within the tessellations tried.
+std::vector<std::string> conclusion(const ShadingStudy& st, Metric metric,
+                                    const std::vector<Fastest>& rows) {
+  int maxSlices = 0;
+  for (const ShadingPoint& p : st.points) maxSlices = std::max(maxSlices, p.slices);
+  std::vector<std::string> lines;
+  for (const Fastest& f : rows) {
+    std::string line = std::string(kMetricNames[metric]) + " ≤ " + fmt(f.threshold) + " levels: ";
+    if (!f.best) {
+      lines.push_back(line + "no method reaches it by " + std::to_string(maxSlices) + " slices.");
+      continue;
+    }
+    line += f.best->renderer + " " + methodName(f.best->method) + " at " +
+            std::to_string(f.best->slices) + " slices is fastest (" +
+            compare::formatMs(f.best->time()) + ")";
+    for (const std::string m : {"flat", "gouraud", "phong"}) {
+      if (m == f.best->method) continue;
+      const ShadingPoint* best = nullptr;
+      for (const auto& [key, q] : f.perSeries)
+        if (q && q->method == m && (!best || q->time() < best->time())) best = q;
+      line += "; " + methodName(m) +
+              (best ? " needs " + std::to_string(best->slices) + " slices (" + best->renderer +
+                          ", " + compare::formatMs(best->time()) + ")"
+                    : " does not reach it by " + std::to_string(maxSlices) + " slices");
+    }
+    lines.push_back(line + ".");
+  }
+  return lines;
+}
+
+std::string shadingSection(const ShadingStudy& st,
+                           const std::array<std::vector<Fastest>, 3>& answers) {
   std::ostringstream h;
   h << "<h2 id=shading>The shading study (7.3): flat, Gouraud, Phong against the exact "
        "sphere</h2>";
@@ -961,91 +1020,98 @@ std::string shadingSection(const ShadingStudy& st, const std::vector<Fastest>& b
     << st.exactPixels
     << " pixels). Errors in 8-bit levels over the RGB of the pixels both cover (the "
        "tessellated silhouette lies inside the sphere: the pixels it misses are counted "
-       "apart). Time: median frame; a GL Phong frame is the reference's per-pixel "
+       "apart); <i>away from the silhouette</i>: pixels whose 8 neighbours are covered by "
+       "both too. Time: median frame; a GL Phong frame is the reference's per-pixel "
        "interpolation of the surface (shown in brackets) and the probe pass, which draws each "
-       "probe twice: lit, and by id to check where it landed.";
+       "probe twice: lit, and by id to check where it landed. GL's coverage: the buffer is "
+       "cleared to alpha 0, the material's alpha is 1.";
   if (!st.glRenderer.empty())
     h << " GL: " << compare::htmlEscape(st.glRenderer) << ", context created in "
-      << compare::formatMs(st.glContext) << " (once per point: each runs its own).";
+      << compare::formatMs(st.glContext) << " (each point creates its own).";
   if (!st.glMissing.empty()) h << " GL: " << compare::htmlEscape(st.glMissing) << ".";
-  h << "</p>";
-  auto answer = [&](const std::vector<Fastest>& rows, const std::string& what) {
-    std::ostringstream a;
-    a << "<h3>Which method reaches a given " << what << " fastest</h3><table><tr><th>" << what
-      << " ≤</th><th style='text-align:left'>fastest</th>";
-    std::vector<std::string> keys;
-    for (const ShadingPoint& p : st.points) {
-      const std::string key = p.renderer + " " + p.method;
-      if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
-    }
-    for (const auto& k : keys) a << "<th>" << compare::htmlEscape(k) << "</th>";
-    a << "</tr>";
-    for (const Fastest& f : rows) {
-      a << "<tr><td>" << fmt(f.threshold) << "</td><td style='text-align:left'>";
+  h << "</p><h3>The answer</h3><ul>";
+  for (Metric m : {kInterior, kMean, kMax})
+    for (const std::string& line : conclusion(st, m, answers[m]))
+      h << "<li>" << compare::htmlEscape(line) << "</li>";
+  h << "</ul>";
+  std::vector<std::string> keys;
+  for (const ShadingPoint& p : st.points) {
+    const std::string key = p.renderer + " " + p.method;
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
+  }
+  for (Metric m : {kInterior, kMean, kMax}) {
+    h << "<h3>Which method reaches a given " << kMetricNames[m]
+      << " fastest</h3><table><tr><th>levels ≤</th><th style='text-align:left'>fastest</th>";
+    for (const auto& k : keys) h << "<th>" << compare::htmlEscape(k) << "</th>";
+    h << "</tr>";
+    for (const Fastest& f : answers[m]) {
+      h << "<tr><td>" << fmt(f.threshold) << "</td><td style='text-align:left'>";
       if (f.best)
-        a << "<b>" << compare::htmlEscape(f.best->renderer + " " + f.best->method) << "</b> at "
+        h << "<b>" << compare::htmlEscape(f.best->renderer + " " + f.best->method) << "</b> at "
           << f.best->slices << " slices, " << compare::formatMs(f.best->time());
       else
-        a << "none";
-      a << "</td>";
+        h << "none";
+      h << "</td>";
       for (const auto& k : keys) {
         auto it = f.perSeries.find(k);
         if (it == f.perSeries.end() || !it->second)
-          a << "<td>—</td>";
+          h << "<td>—</td>";
         else
-          a << "<td>" << it->second->slices << " sl., " << compare::formatMs(it->second->time())
+          h << "<td>" << it->second->slices << " sl., " << compare::formatMs(it->second->time())
             << "</td>";
       }
-      a << "</tr>";
+      h << "</tr>";
     }
-    return a.str() + "</table>";
-  };
-  h << answer(byMax, "max error (levels)") << answer(byMean, "mean error (levels)");
+    h << "</table>";
+  }
+  for (Metric m : {kInterior, kMean, kMax}) {
+    std::vector<ChartSeries> series;
+    const std::vector<std::string> methods{"flat", "gouraud", "phong"};
+    for (const std::string renderer : {"reference float", "GL llvmpipe"})
+      for (std::size_t k = 0; k < methods.size(); ++k) {
+        ChartSeries c;
+        const bool gl = renderer == "GL llvmpipe";
+        c.name = std::string(gl ? "GL " : "ref ") + methodName(methods[k]);
+        c.colour = kColours[k];
+        c.dashed = gl;
+        c.line = true;
+        for (const ShadingPoint& p : st.points) {
+          if (!p.ran || p.renderer != renderer || p.method != methods[k]) continue;
+          const double e = p.error[m];
+          c.points.push_back({p.time(), e, std::to_string(p.slices),
+                              p.renderer + " " + p.method + " " + std::to_string(p.slices) +
+                                  " slices: " + fmt(e) + " levels in " +
+                                  compare::formatMs(p.time()),
+                              p.pareto[m]});
+        }
+        if (!c.points.empty()) series.push_back(c);
+      }
+    h << "<h3>" << compare::htmlEscape(std::string(kMetricNames[m]))
+      << " against run time</h3><div>"
+      << logLogChart(series, std::string(kMetricNames[m]) + " (8-bit levels)", 1e-3) << "</div>";
+  }
   h << "<h3>Every point</h3><table><tr><th>renderer</th><th>method</th><th>slices × "
-       "stacks</th><th>triangles</th><th>max</th><th>mean</th><th>pixels</th><th>coverage "
-       "differs</th><th>first frame</th><th>median frame</th><th>Pareto (max)</th></tr>";
+       "stacks</th><th>triangles</th><th>max</th><th>max away from the silhouette</th><th>mean</th>"
+       "<th>pixels</th><th>coverage differs</th><th>first frame</th><th>median frame</th>"
+       "<th>Pareto (max, interior, mean)</th></tr>";
   for (const ShadingPoint& p : st.points) {
     h << "<tr><td style='text-align:left'>" << compare::htmlEscape(p.renderer) << "</td><td>"
       << p.method << "</td><td>" << p.slices << " × " << p.stacks << "</td><td>" << p.triangles
       << "</td>";
     if (!p.ran) {
-      h << "<td colspan=7 style='text-align:left'>" << compare::htmlEscape(p.why) << "</td></tr>";
+      h << "<td colspan=8 style='text-align:left'>" << compare::htmlEscape(p.why) << "</td></tr>";
       continue;
     }
-    h << "<td>" << fmt(p.maxLevels) << "</td><td>" << fmt(p.meanLevels) << "</td><td>" << p.pixels
-      << "</td><td>" << p.coverageDiffers << "</td><td>" << compare::formatMs(p.timing.first)
-      << "</td><td>" << compare::formatMs(p.timing.median())
+    h << "<td>" << fmt(p.error[kMax]) << "</td><td>" << fmt(p.error[kInterior]) << "</td><td>"
+      << fmt(p.error[kMean]) << "</td><td>" << p.pixels << "</td><td>" << p.coverageDiffers
+      << "</td><td>" << compare::formatMs(p.timing.first) << "</td><td>"
+      << compare::formatMs(p.timing.median())
       << (p.interpolation > 0 ? " (surface " + compare::formatMs(p.interpolation) + ")" : "")
       << (p.misses ? " (" + std::to_string(p.misses) + " probes missed)" : "") << "</td><td>"
-      << (p.pareto ? "●" : "") << "</td></tr>";
+      << (p.pareto[kMax] ? "●" : "·") << (p.pareto[kInterior] ? "●" : "·")
+      << (p.pareto[kMean] ? "●" : "·") << "</td></tr>";
   }
   h << "</table>";
-  for (bool useMax : {true, false}) {
-    std::vector<ChartSeries> series;
-    const std::vector<std::string> methods{"flat", "gouraud", "phong"};
-    for (const std::string renderer : {"reference float", "GL llvmpipe"})
-      for (std::size_t m = 0; m < methods.size(); ++m) {
-        ChartSeries s;
-        s.name = std::string(renderer == std::string("GL llvmpipe") ? "GL " : "ref ") + methods[m];
-        s.colour = kColours[m];
-        s.dashed = renderer == std::string("GL llvmpipe");
-        s.line = true;
-        for (const ShadingPoint& p : st.points) {
-          if (!p.ran || p.renderer != renderer || p.method != methods[m]) continue;
-          const double e = useMax ? p.maxLevels : p.meanLevels;
-          s.points.push_back({p.time(), e, std::to_string(p.slices),
-                              p.renderer + " " + p.method + " " + std::to_string(p.slices) +
-                                  " slices: " + fmt(e) + " levels in " +
-                                  compare::formatMs(p.time()),
-                              useMax && p.pareto});
-        }
-        if (!s.points.empty()) series.push_back(s);
-      }
-    h << "<div>"
-      << logLogChart(series, useMax ? "max error (8-bit levels)" : "mean error (8-bit levels)",
-                     1e-3)
-      << "</div>";
-  }
   return h.str();
 }
 
@@ -1086,12 +1152,16 @@ json toJson(const ShadingStudy& st) {
       x["timing"] = toJson(p.timing);
       if (p.interpolation > 0) x["surface_interpolation_s"] = p.interpolation;
       x["time_s"] = p.time();
-      x["max_levels"] = p.maxLevels;
-      x["mean_levels"] = p.meanLevels;
+      x["max_levels"] = p.error[kMax];
+      x["max_levels_interior"] = p.error[kInterior];
+      x["mean_levels"] = p.error[kMean];
+      x["interior_pixels"] = p.interiorPixels;
       x["pixels"] = p.pixels;
       x["coverage_differs"] = p.coverageDiffers;
       x["probe_misses"] = p.misses;
-      x["pareto_max"] = p.pareto;
+      x["pareto"] = {{"max", p.pareto[kMax]},
+                     {"max_interior", p.pareto[kInterior]},
+                     {"mean", p.pareto[kMean]}};
     }
     j["points"].push_back(x);
   }
@@ -1166,11 +1236,10 @@ int runStudy(const StudyArgs& a) {
   }
   fs::remove_all(childDir, ec);
   ShadingStudy shading;
-  std::vector<Fastest> byMax, byMean;
+  std::array<std::vector<Fastest>, 3> answers;
   if (!a.noShading) {
     shading = studyShading(a, progress);
-    byMax = fastest(shading, true, {64, 32, 16, 8, 4, 2, 1});
-    byMean = fastest(shading, false, {8, 4, 2, 1, 0.5, 0.25});
+    for (Metric m : {kMax, kInterior, kMean}) answers[m] = fastest(shading, m, kThresholds[m]);
     if (!shading.error.empty()) exitCode = kExitFailed;
   }
   const double total = since(start);
@@ -1209,9 +1278,31 @@ int runStudy(const StudyArgs& a) {
     << " hardware threads, LP_NUM_THREADS " << compare::htmlEscape(lpThreads ? lpThreads : "unset")
     << ", reference threads " << (a.threads ? std::to_string(a.threads) : std::string("all"))
     << "; commit " << LIGHTLAB_COMMIT << "; " << fmt(total, 4) << " s in all.</p>";
-  if (!a.noShading) h << shadingSection(shading, byMax, byMean);
+  if (!a.noShading) h << shadingSection(shading, answers);
   if (!studies.empty()) {
-    h << "<h2>Per scene</h2><p>";
+    // The Pareto fronts at a glance: per scene, the variants no other beats in both.
+    h << "<h2>Per scene: the Pareto fronts</h2><p class=sub>Each scene's front, fastest first "
+         "(median frame, max |error| against long double). The truth itself is not on it (its "
+         "error is 0 by definition), nor in the charts.</p><table><tr><th>scene</th>"
+         "<th style='text-align:left'>Pareto front</th><th style='text-align:left'>not run"
+         "</th></tr>";
+    for (const auto& st : studies) {
+      std::vector<const Variant*> front;
+      std::string notRun;
+      for (const Variant& v : st.variants) {
+        if (v.ran && v.pareto) front.push_back(&v);
+        if (!v.ran) notRun += (notRun.empty() ? "" : "; ") + v.name;
+      }
+      std::sort(front.begin(), front.end(),
+                [](const Variant* x, const Variant* y) { return x->time() < y->time(); });
+      h << "<tr><td style='text-align:left'><a href='#" << compare::htmlEscape(st.name) << "'>"
+        << compare::htmlEscape(st.name) << "</a></td><td style='text-align:left'>";
+      for (std::size_t k = 0; k < front.size(); ++k)
+        h << (k ? " → " : "") << compare::htmlEscape(front[k]->name) << " ("
+          << compare::formatMs(front[k]->time()) << ", " << fmt(front[k]->error.maxAbs) << ")";
+      h << "</td><td style='text-align:left'>" << compare::htmlEscape(notRun) << "</td></tr>";
+    }
+    h << "</table><h2>Per scene</h2><p>";
     for (const auto& st : studies)
       h << "<a href='#" << compare::htmlEscape(st.name) << "'>" << compare::htmlEscape(st.name)
         << "</a> ";
@@ -1245,15 +1336,10 @@ int runStudy(const StudyArgs& a) {
     }
   }
   if (!a.noShading && shading.error.empty()) {
-    std::cout << "shading (" << shading.size << "², levels):\n";
-    for (const Fastest& f : byMax) {
-      std::cout << "  max ≤ " << fmt(f.threshold) << ": ";
-      if (f.best)
-        std::cout << f.best->renderer << " " << f.best->method << " at " << f.best->slices
-                  << " slices, " << compare::formatMs(f.best->time()) << "\n";
-      else
-        std::cout << "no method\n";
-    }
+    std::cout << "shading (" << shading.size << "² pixels, 8-bit levels):\n";
+    for (Metric m : {kInterior, kMean})
+      for (const std::string& line : conclusion(shading, m, answers[m]))
+        std::cout << "  " << line << "\n";
   }
   std::cout << "study: " << studies.size() << " scenes"
             << (a.noShading ? "" : " and the shading study") << ", " << fmt(total, 4) << " s → "

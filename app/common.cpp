@@ -161,7 +161,8 @@ GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, 
   out.context = backend.info();
   const auto start = std::chrono::steady_clock::now();
   gl::Driver glDriver(backend);
-  gl::DrawResult drawn = glDriver.draw(scene, prepared);
+  // render needs no trace data (trace does): skip copying the meshes into the CallTrace.
+  gl::DrawResult drawn = glDriver.draw(scene, prepared, gl::DrawOptions{false});
   if (!drawn.ok()) {
     out.error = drawn.error;
     out.exitCode = kExitFailed;

@@ -548,6 +548,9 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
   PlaneT<float> zPlane{};
   PlaneT<T> wPlane{};
   PlaneT<T> color[8];
+  struct {
+    F8 a0, dadx, dady;
+  } colour8{};  // T = float: the colour planes as 8 lanes
   PlaneT<T> surface[6];
   T flatColor[4] = {T(0), T(0), T(0), T(0)};
   const int colorPlanes = cfg.separate ? 8 : 4;
@@ -576,8 +579,26 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
       const T* a0 = v[0]->colour + sideOffset;
       const T* a1 = v[1]->colour + sideOffset;
       const T* a2 = v[2]->colour + sideOffset;
-      for (int k = 0; k < colorPlanes; ++k)
-        color[k] = plane<T>(s, a0[k] * invW[0], a1[k] * invW[1], a2[k] * invW[2]);
+      if constexpr (sizeof(T) == sizeof(float)) {
+        // The colour planes side by side in 8 lanes (primary rgba, secondary rgba): makePlane's
+        // operations lane by lane.
+        F8 A0{}, A1{}, A2{};
+        for (int k = 0; k < colorPlanes; ++k) {
+          A0[k] = a0[k];
+          A1[k] = a1[k];
+          A2[k] = a2[k];
+        }
+        A0 = A0 * splat(invW[0]);
+        A1 = A1 * splat(invW[1]);
+        A2 = A2 * splat(invW[2]);
+        const F8 da01 = A0 - A1, da20 = A2 - A0;
+        colour8.dadx = da01 * splat(s.dy20Ooa) - da20 * splat(s.dy01Ooa);
+        colour8.dady = da20 * splat(s.dx01Ooa) - da01 * splat(s.dx20Ooa);
+        colour8.a0 = A0 - (colour8.dadx * splat(s.x0Center) + colour8.dady * splat(s.y0Center));
+      } else {
+        for (int k = 0; k < colorPlanes; ++k)
+          color[k] = plane<T>(s, a0[k] * invW[0], a1[k] * invW[1], a2[k] * invW[2]);
+      }
     }
     if (cfg.keepSurface) {
       for (int k = 0; k < 6; ++k)
@@ -619,8 +640,11 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
       for (int k = 0; k < 4; ++k) out[k] = flatColor[k];
     } else if (cfg.smooth) {
       T p[8];
-      if (unitW) {
-        for (int k = 0; k < colorPlanes; ++k) p[k] = color[k].at(pxT, pyT);
+      if constexpr (sizeof(T) == sizeof(float)) {
+        // Plane::at per lane, times 1/w (skipped when it is exactly 1).
+        F8 c = fma8(colour8.dady, splat(pyT), fma8(colour8.dadx, splat(pxT), colour8.a0));
+        if (!unitW) c = c * splat(oneOverW);
+        store8(p, c);
       } else {
         for (int k = 0; k < colorPlanes; ++k) p[k] = color[k].at(pxT, pyT) * oneOverW;
       }
@@ -674,31 +698,29 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
   if (narrow) ++gPassed; else ++gScanned;
 #endif
   if (narrow) {
+    // Column groups of 8, rows inside: each edge vector steps by dcdy·256 a row, in 32 bits.
     const I8 lane{0, 1, 2, 3, 4, 5, 6, 7};
-    I8 laneStep[3];
-    for (int i = 0; i < 3; ++i) laneStep[i] = lane * std::int32_t(stepX[i]);
-    for (std::int64_t y = 0; y <= lastY; ++y) {
-      const int py = int(by0 + y);
-      for (std::int64_t g = 0; g < groups; ++g) {
-        std::int32_t base[3];
-        for (int i = 0; i < 3; ++i)
-          base[i] = std::int32_t(origin[i] + stepY[i] * y - stepX[i] * (8 * g));
-        const I8 zero{};
-        const I8 inside = ((I8{} + base[0] - laneStep[0]) > zero) &
-                          ((I8{} + base[1] - laneStep[1]) > zero) &
-                          ((I8{} + base[2] - laneStep[2]) > zero);
-        unsigned bits = movemask8(inside);
-        const std::int64_t remaining = columns - 8 * g;
-        if (remaining < 8) bits &= (1u << remaining) - 1u;
+    for (std::int64_t g = 0; g < groups; ++g) {
+      I8 e[3], rowStep[3];
+      for (int i = 0; i < 3; ++i) {
+        e[i] = (I8{} + std::int32_t(origin[i] - stepX[i] * (8 * g))) - lane * std::int32_t(stepX[i]);
+        rowStep[i] = I8{} + std::int32_t(stepY[i]);
+      }
+      const std::int64_t remaining = columns - 8 * g;
+      const unsigned valid = remaining < 8 ? (1u << remaining) - 1u : 0xFFu;
+      const int px0 = int(bx0 + 8 * g);
+      const I8 zero{};
+      for (std::int64_t y = 0; y <= lastY; ++y) {
+        unsigned bits = movemask8((e[0] > zero) & (e[1] > zero) & (e[2] > zero)) & valid;
+        e[0] += rowStep[0];
+        e[1] += rowStep[1];
+        e[2] += rowStep[2];
         if (bits == 0) continue;
         if (!planesReady) setUpPlanes();
-        const int px0 = int(bx0 + 8 * g);
+        const int py = int(by0 + y);
         do {
           const int b = __builtin_ctz(bits);
           bits &= bits - 1;
-#ifdef LIGHTLAB_FAST_COUNTERS
-          ++gCovered;
-#endif
           fragment(px0 + b, py);
         } while (bits != 0);
       }

@@ -6,6 +6,7 @@ if(LIGHTLAB_TESTS)
   include(GoogleTest)
   add_subdirectory(unit)
   add_subdirectory(gl)
+  add_subdirectory(conformance)  # the lightlab command: info, render, gallery, conform
   add_subdirectory(window)
   add_subdirectory(cli)
   add_subdirectory(browser)

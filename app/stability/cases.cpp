@@ -915,14 +915,16 @@ Case zeroNormal(std::uint64_t seed, bool normalize) {
 // Shininess 0: (n⊙ĥ)^0 = 0⁰ = 1 (§2.1.1), so the specular term is f_i·s_cm·s_cli wherever
 // n·VP > 0, also where n·ĥ ≤ 0.
 Case shininessZero(std::uint64_t seed, int variant) {
-  const char* names[] = {"shininess-0-directional", "shininess-0-attenuated", "shininess-0-spot",
-                         "shininess-0-two-sided-front", "shininess-0-two-sided-back"};
+  const char* names[] = {"shininess-0-directional",     "shininess-0-attenuated",
+                         "shininess-0-spot",            "shininess-0-two-sided-front",
+                         "shininess-0-two-sided-back",  "shininess-0-directional-spot"};
   const char* whats[] = {
       "shininess 0, directional light: specular = f_i·s, n·h > 0, = 0 and < 0",
       "shininess 0 with an attenuated light (k0 = 2)",
       "shininess 0 with a spot (cutoff 90, exponent 1)",
       "two-sided, front shininess 0, back 10: front colour where n·L > 0 and n·h ≤ 0",
-      "two-sided, front shininess 10, back 0: back colour where -n·L > 0 and -n·h ≤ 0"};
+      "two-sided, front shininess 10, back 0: back colour where -n·L > 0 and -n·h ≤ 0",
+      "shininess 0 with a directional spot (cutoff 60, exponent 1)"};
   Maker m(seed, names[variant], Family::Extreme, whats[variant],
           "(n⊙h)^0 = 1: 0⁰ = 1 (§2.1.1), the specular term is f_i·s_cm·s_cli (§2.14.1)");
   const D3 l(1, 0, 0);
@@ -939,12 +941,17 @@ Case shininessZero(std::uint64_t seed, int variant) {
     light->spotDirection = glm::vec3(-1.0f, 0.0f, 0.0f);
     light->spotCutoff = 90.0f;
     light->spotExponent = 1.0f;
+  } else if (variant == 5) {
+    light = &m.directional(l);
+    light->spotDirection = f3(tilt(-l, D3(0, 1, 0), 0.2));
+    light->spotCutoff = 60.0f;
+    light->spotExponent = 1.0f;
   } else {
     light = &m.directional(l);
   }
   light->diffuse = grey(0.5f);
   light->specular = kWhite;
-  if (variant >= 3) {
+  if (variant == 3 || variant == 4) {
     m.model().twoSide = true;
     scene::Material& back = m.backMaterial();
     back.specular = glm::vec4(0.4f, 0.6f, 0.8f, 1.0f);
@@ -1145,9 +1152,10 @@ Case eyePlane(std::uint64_t seed) {
 }
 
 Case undefinedCase(std::uint64_t seed, int variant) {
-  const char* names[] = {"vertex-at-eye", "eye-vertex-underflow", "light-at-vertex",
-                         "attenuation-zero", "half-vector-exactly-opposite", "nan-normal",
-                         "inf-light-position", "nan-shininess"};
+  const char* names[] = {"vertex-at-eye",      "eye-vertex-underflow", "light-at-vertex",
+                         "attenuation-zero",   "half-vector-exactly-opposite", "nan-normal",
+                         "inf-light-position", "nan-shininess", "nan-spot-cutoff",
+                         "spot-direction-zero", "light-direction-zero"};
   const char* whats[] = {
       "local viewer, V = (0, 0, 0): VE = -normalize(0)",
       "local viewer, |V| = 2^-64 … 2^-75: |V|² underflows float",
@@ -1156,7 +1164,10 @@ Case undefinedCase(std::uint64_t seed, int variant) {
       "directional light (0, 0, -1), infinite viewer: h = normalize(0)",
       "a NaN normal component",
       "a light position with an infinite coordinate",
-      "shininess NaN (no range check can reject it)"};
+      "shininess NaN (no range check can reject it)",
+      "spot cutoff NaN (no range check can reject it)",
+      "a spot direction of (0, 0, 0), cutoff 45",
+      "a directional light towards (0, 0, 0): position (0, 0, 0, 0)"};
   const char* whys[] = {
       "VE = -V/|V| with V = 0 (§2.14.1)",
       "",
@@ -1165,7 +1176,10 @@ Case undefinedCase(std::uint64_t seed, int variant) {
       "h = normalize(VP + (0, 0, 1)) with VP = (0, 0, -1) (§2.14.1)",
       "NaN input: unspecified, must not terminate GL (§2.1.1)",
       "infinite input: unspecified, must not terminate GL (§2.1.1)",
-      "NaN input: unspecified, must not terminate GL (§2.1.1)"};
+      "NaN input: unspecified, must not terminate GL (§2.1.1)",
+      "NaN input: unspecified, must not terminate GL (§2.1.1)",
+      "ŝ = normalize(0) (§2.14.1): no direction, no cone",
+      "VP = normalize(0) for w = 0 (§2.14.1): no direction"};
   Maker m(seed, names[variant], Family::Extreme, whats[variant],
           variant == 1 ? "VE is well defined, but the specification sets no smallest magnitude "
                          "(§2.1.1): a GL that flushes |V|² < 2^-126 to 0 may return anything"
@@ -1201,9 +1215,18 @@ Case undefinedCase(std::uint64_t seed, int variant) {
     case 6:
       light = &m.light(glm::vec4(kInf, 0.0f, 0.0f, 1.0f));
       break;
-    default:
+    case 7:
       light = &m.directional(unit(D3(0.2, 0.3, 0.9)));
       m.material().shininess = kNaN;
+      break;
+    case 10:
+      light = &m.light(glm::vec4(0.0f));
+      break;
+    default:
+      light = &m.positional(D3(1, 1, 0));
+      light->spotDirection = variant == 8 ? f3(unit(D3(-0.3, -0.3, -1))) : glm::vec3(0.0f);
+      light->spotCutoff = variant == 8 ? kNaN : 45.0f;
+      light->spotExponent = 2.0f;
       break;
   }
   light->diffuse = kWhite;
@@ -1343,6 +1366,75 @@ Case rescaleNormal(std::uint64_t seed) {
   return m.c();
 }
 
+// The Driver issues attenuation only for positional lights; after a positional past (the
+// prelude) GL still holds k = (2, 1, 1) for a light that is now directional. Mesa's key marks
+// such a light attenuated (it compares k with (1, 0, 0) whatever w is).
+Case directionalKeepsAttenuation(std::uint64_t seed) {
+  Maker m(seed, "directional-light-keeps-attenuation", Family::Extreme,
+          "a directional light whose GL state still holds attenuation (2, 1, 1), shininess 0",
+          "att_i = 1 for a directional light whatever k (eq. 2.4); (n⊙h)^0 = 1 (§2.1.1)");
+  const D3 l = unit(D3(0.3, 0.2, 0.93));
+  scene::Light& light = m.directional(l);
+  light.diffuse = grey(0.6f);
+  light.specular = kWhite;
+  light.attenuation = glm::vec3(2.0f, 1.0f, 1.0f);  // not issued while w = 0: the prelude sets it
+  m.material().diffuse = kDiffuse;
+  m.material().specular = kSpecular;
+  m.material().shininess = 0.0f;
+  scene::Scene prelude = m.c().scene;
+  prelude.lights[0].position = glm::vec4(1.0f, 1.0f, 1.0f, 1.0f);
+  m.c().prelude = prelude;
+  for (int j = 0; j < 8; ++j)
+    m.probe(D3(0, 0, -3), withDot(l, D3(0, 1, 0), 0.9 - 0.2 * j), "n·L = " + std::to_string(0.9 - 0.2 * j));
+  return m.c();
+}
+
+Case spotDirectionTiny(std::uint64_t seed) {
+  Maker m(seed, "spot-direction-tiny", Family::Extreme,
+          "spot directions of length 2^-70 and 2^40: GL normalizes them (|s|² = 2^-140, 2^80)",
+          "ŝ = s/|s| for any s ≠ 0 (§2.14.1); |s|² of 2^-140 is below the required range");
+  const D3 dirs[2] = {unit(D3(0.1, -0.2, -1.0)), unit(D3(-0.2, 0.1, -1.0))};
+  const double scales[2] = {std::ldexp(1.0, -70), std::ldexp(1.0, 40)};
+  const glm::vec4 colours[2] = {{0.7f, 0.1f, 0.0f, 1}, {0.0f, 0.1f, 0.7f, 1}};
+  for (int i = 0; i < 2; ++i) {
+    scene::Light& light = m.positional(D3(0, 0, 0));
+    light.diffuse = colours[i];
+    light.spotDirection = f3(scales[i] * dirs[i]);
+    light.spotCutoff = 40.0f;
+    light.spotExponent = 4.0f;
+  }
+  m.material().diffuse = kWhite;
+  for (int j = 0; j < 8; ++j) {
+    const D3 v = 3.0 * tilt(D3(0, 0, -1), D3(std::cos(j), std::sin(j), 0), 0.05 * j);
+    m.probe(v, unit(-v), "vertex " + std::to_string(j));
+  }
+  return m.c();
+}
+
+Case noLights(std::uint64_t seed) {
+  Maker m(seed, "no-lights", Family::Extreme,
+          "lighting on, no light enabled: emission + a_cm·a_cs only, sums and alpha above 1",
+          "c = e_cm + a_cm·a_cs, clamped; alpha = d_cm's, clamped (§2.14.1, §2.14.6)");
+  m.model().ambient = glm::vec4(0.5f, 1.0f, 4.0f, 1.0f);
+  m.material().ambient = glm::vec4(0.4f, 0.7f, 0.1f, 1.0f);
+  m.material().emission = glm::vec4(0.1f, 0.5f, -0.5f, 1.0f);
+  m.material().diffuse = glm::vec4(0.0f, 0.0f, 0.0f, 1.5f);
+  for (int j = 0; j < 3; ++j) m.probe(D3(0.3 * j, 0, -3), D3(0, 0, 1), "vertex " + std::to_string(j));
+  return m.c();
+}
+
+Case alphaOutsideUnit(std::uint64_t seed) {
+  Maker m(seed, "alpha-outside-unit", Family::Extreme,
+          "material diffuse alpha 1024: the lit alpha is clamped to 1",
+          "alpha = the alpha of d_cm (§2.14.1), clamped to [0, 1] (§2.14.6)");
+  scene::Light& light = m.directional(unit(D3(0.3, 0.2, 0.93)));
+  light.diffuse = kWhite;
+  m.material().diffuse = glm::vec4(0.8f, 0.6f, 0.4f, 1024.0f);
+  for (int j = 0; j < 4; ++j)
+    m.probe(D3(0, 0, -3), tilt(D3(0, 0, 1), D3(1, 0, 0), 0.2 * j), "normal " + std::to_string(j));
+  return m.c();
+}
+
 scene::LightingKey caseKey(const Case& c) { return c.scene.key(0); }
 
 }  // namespace
@@ -1394,7 +1486,11 @@ std::vector<Case> stabilityCases(std::uint64_t seed) {
   for (int v = 0; v < 4; ++v) cases.push_back(lightW(seed, v));
   cases.push_back(zeroNormal(seed, false));
   cases.push_back(zeroNormal(seed, true));
-  for (int v = 0; v < 5; ++v) cases.push_back(shininessZero(seed, v));
+  for (int v = 0; v < 6; ++v) cases.push_back(shininessZero(seed, v));
+  cases.push_back(directionalKeepsAttenuation(seed));
+  cases.push_back(spotDirectionTiny(seed));
+  cases.push_back(noLights(seed));
+  cases.push_back(alphaOutsideUnit(seed));
   cases.push_back(spotExponentZero(seed));
   cases.push_back(spotCutoff(seed, 0));
   cases.push_back(spotCutoff(seed, 90));
@@ -1403,7 +1499,7 @@ std::vector<Case> stabilityCases(std::uint64_t seed) {
   cases.push_back(eightLights(seed, true));
   cases.push_back(degenerateTriangles(seed));
   cases.push_back(eyePlane(seed));
-  for (int v = 0; v < 8; ++v) cases.push_back(undefinedCase(seed, v));
+  for (int v = 0; v < 11; ++v) cases.push_back(undefinedCase(seed, v));
   for (int v = 0; v < 9; ++v) cases.push_back(refused(seed, v));
   cases.push_back(acceptedLimits(seed, false));
   cases.push_back(acceptedLimits(seed, true));

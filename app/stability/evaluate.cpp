@@ -51,11 +51,13 @@ struct Models {
 };
 
 template <class M>
-void fill(std::array<QB<M>, 4> b, RgbaL& bound, bool* unstable, bool* unbounded) {
+void fill(std::array<QB<M>, 4> b, RgbaL& bound, bool* unstable, bool* unbounded,
+          std::array<bool, 4>* channelUnbounded = nullptr) {
   for (int c = 0; c < 4; ++c) {
     bound[c] = b[c].error;
     if (unstable) *unstable = *unstable || b[c].unstable;
     if (unbounded) *unbounded = *unbounded || b[c].unbounded;
+    if (channelUnbounded) (*channelUnbounded)[c] = b[c].unbounded;
   }
 }
 
@@ -74,7 +76,7 @@ Expectation expect(const Models& m, EyeOf eyeOf, const glm::vec3& normal, bool n
   fill(quantity(m.gl.shade(eyeOf.template operator()<QB<GlSpecification>>(),
                            reference::glNormal(widen3<QB<GlSpecification>>(normal), normalize),
                            back)),
-       e.glBound, &e.unstable, &e.unbounded);
+       e.glBound, &e.unstable, &e.unbounded, &e.channelUnbounded);
   fill(quantity(m.single.shade(eyeOf.template operator()<QB<FloatArithmetic>>(),
                                reference::glNormal(widen3<QB<FloatArithmetic>>(normal), normalize),
                                back)),

@@ -23,7 +23,8 @@ struct Expectation {
   RgbaL floatBound{};      // float's rounding (FloatArithmetic), for the reference's float path
   RgbaL doubleBound{};     // double's (DoubleArithmetic)
   bool unstable = false;   // a discontinuity within the GL allowance
-  bool unbounded = false;  // the GL allowance reaches outside the model's range
+  bool unbounded = false;  // the GL allowance reaches outside the model's range (some channel)
+  std::array<bool, 4> channelUnbounded{};  // per channel
   bool floatUnbounded = false;
 };
 

@@ -72,7 +72,8 @@ struct Judge {
     // Where the allowance is unbounded (an intermediate may leave the range the specification
     // requires) its clamped value says nothing: GL is "ok" only if it got the value right to one
     // operation's accuracy, otherwise the specification does not decide (undefined).
-    if (gl && e.unbounded) bound = GlSpecification::unit * std::fabs(truth) + 0x1p-126L;
+    const bool unbounded = e.channelUnbounded[channel];
+    if (gl && unbounded) bound = GlSpecification::unit * std::fabs(truth) + 0x1p-126L;
     const double ratio = bound > 0 ? double(error / bound) : (error > 0 ? INFINITY : 0.0);
     if (!std::isnan(ratio)) s.maxRatio = std::max(s.maxRatio, ratio);
     const bool within = error <= bound;  // false for NaN
@@ -88,7 +89,7 @@ struct Judge {
     if (within) return;
     ++s.outside;
     if (!gl) return;
-    const bool undefined = !c.undefinedWhy.empty() || e.unbounded;
+    const bool undefined = !c.undefinedWhy.empty() || unbounded;
     add(who, probe, channel, value, double(truth), err, double(bound),
         undefined ? Verdict::Undefined : Verdict::Deviation);
   }
@@ -228,8 +229,9 @@ CaseResult judge(const Case& c, CaseEvaluation evaluation, std::optional<GlCaseR
     r.why = !c.undefinedWhy.empty() ? c.undefinedWhy
             : !undefined.empty()    ? undefined.front()
                                     : std::to_string(undefinedValues) +
-                                       " value(s) outside an allowance that leaves the range "
-                                       "the specification requires";
+                                       " value(s) the specification's accuracy does not bound "
+                                       "(an intermediate may leave the range it requires, or "
+                                       "the conditioning exceeds 1/10^-5), and GL differs";
   } else {
     r.verdict = Verdict::Ok;
     r.why = "every GL value within its allowance";

@@ -4,14 +4,18 @@
 // Runs under xvfb-run (tests/window/CMakeLists.txt).
 #include "gl/backend.h"
 #include "gl/driver.h"
+#include "gl/window/scene_context.h"
 #include "gl/window/window_app.h"
 #include "image/image.h"
 #include "scene/load.h"
 #include "scene/prepared.h"
 
+#include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 
 namespace lightlab::window {
@@ -102,6 +106,57 @@ TEST_P(WindowPixels, NoUiScreenshotEqualsOsmesa) {
         ++lit;
   EXPECT_GT(lit, std::size_t(expected.width * expected.height / 50));
   std::filesystem::remove(png);
+}
+
+// The measured fact behind --no-ui drawing into the window's own buffer: a framebuffer object
+// is drawn y-up, and its float pixels are not OSMesa's (LLVMPIPE.md). If this starts to fail,
+// Mesa's orientation changed: docs/window.md and the window's reference orientation follow.
+TEST(WindowPixels, FramebufferObjectIsDrawnTheOtherWay) {
+  const scene::Scene s = gallery("shading-gouraud");
+  const scene::PreparedScene prepared = scene::prepare(s);
+  ASSERT_TRUE(glfwInit());
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
+  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
+  GLFWwindow* window = glfwCreateWindow(16, 16, "fbo", nullptr, nullptr);
+  ASSERT_NE(window, nullptr);
+  glfwMakeContextCurrent(window);
+  std::string error;
+  std::unique_ptr<gl::SceneContext> context = gl::SceneContext::create(window, error);
+  ASSERT_TRUE(context) << error;
+  gl::FrameRequest request;
+  request.target = gl::FrameTarget::Framebuffer;
+  request.format = gl::PixelFormat::RGBA32F;
+  const gl::Frame fbo = context->render(s, prepared, request);
+  ASSERT_TRUE(fbo.ok()) << fbo.error << fbo.drawn.error;
+  EXPECT_FALSE(fbo.yDown);
+  context.reset();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+
+  gl::BackendOptions options;
+  options.width = prepared.width;
+  options.height = prepared.height;
+  gl::BackendResult created = gl::createBackend(options);
+  ASSERT_TRUE(created.backend) << created.error;
+  gl::Driver driver(*created.backend);
+  ASSERT_TRUE(driver.draw(s, prepared).ok());
+  image::Image osmesaFloat(prepared.width, prepared.height);
+  created.backend->readPixels(osmesaFloat.pixels.data());
+  std::size_t differ = 0;
+  float worst = 0;
+  for (std::size_t i = 0; i < osmesaFloat.pixels.size(); ++i) {
+    const float d = std::fabs(osmesaFloat.pixels[i] - fbo.color.pixels[i]);
+    differ += d != 0.0f;
+    worst = std::max(worst, d);
+  }
+  EXPECT_GT(differ, 0u);
+  // Orientation, not a different picture: a sanity bound, not a tolerance — far below one
+  // 8-bit level (1/255 ≈ 3.9e-3); measured 8.9e-6 (LLVMPIPE.md's FBO measurement: 1.2e-7 on
+  // one triangle, more here through pow's approximation at the highlight).
+  EXPECT_LT(worst, 1e-4f);
+  std::cout << differ << " of " << osmesaFloat.pixels.size()
+            << " float values differ from OSMesa's, by at most " << worst << "\n";
 }
 
 // Flat, smooth and two-sided lighting (the three), and a spot and a grid.

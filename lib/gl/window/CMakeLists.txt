@@ -8,8 +8,7 @@ add_library(lightlab_window_model
   scene_toml.cpp
   listing_diff.cpp)
 target_include_directories(lightlab_window_model PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(lightlab_window_model PUBLIC lightlab_scene
-  PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(lightlab_window_model PUBLIC lightlab_scene)
 
 # lightlab_window: GL in a GLFW context and the ImGui application. Dear ImGui's OpenGL2
 # backend and GLFW call gl* directly, so libGL (GLVND) is linked PUBLIC here and must come
