@@ -2,11 +2,14 @@
 // reference (float, and long double as the yardstick) — the tool for finding out who is wrong.
 #include "common.h"
 
+#include "compare/policy.h"
+#include "gl/levels.h"
 #include "reference/lighting.h"
 #include "reference/lighting_setup.h"
 #include "reference/renderer.h"
 #include "scene/prepared.h"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -84,6 +87,32 @@ int runInspect(const InspectArgs& a) {
   printColor("primary colour (clamped)", termsF.result.primary, termsL.result.primary);
   if (scene->model.colorControl == scene::ColorControl::SeparateSpecular)
     printColor("secondary colour", termsF.result.secondary, termsL.result.secondary);
+  // GL's own equation at the same inputs: one probe point (lib/gl/levels.h), llvmpipe.
+  if (scene::glRefusals(*scene).empty()) {
+    selectDriver("llvmpipe");
+    auto created = gl::createBackend({gl::BackendKind::OSMesa, "llvmpipe", prepared.width,
+                                      prepared.height, gl::PixelFormat::RGBA32F});
+    if (!created.backend) {
+      std::cerr << "lightlab inspect: error: " << created.error << "\n";
+      return kExitEnvironment;
+    }
+    const gl::ProbeResult probe =
+        gl::probePoints(*created.backend, *scene, prepared, {std::uint32_t(object)}, {p}, {n},
+                        {glm::ivec2(a.x, a.y)}, {std::uint8_t(back)});
+    if (!probe.ok()) {
+      std::cerr << "lightlab inspect: error: probe: " << probe.error << "\n";
+      return kExitFailed;
+    }
+    const glm::vec4 g = probe.colors[0];
+    const glm::vec4 r = termsF.result.primary + termsF.result.secondary;
+    std::printf(
+        "  GL probe point (%s)%s: (%.9g, %.9g, %.9g); |GL − reference float| = (%.3g, "
+        "%.3g, %.3g)\n",
+        created.backend->info().renderer.c_str(), probe.landed[0] ? "" : " [missed its pixel]", g.r,
+        g.g, g.b, std::fabs(g.r - r.r), std::fabs(g.g - r.g), std::fabs(g.b - r.b));
+    std::printf("  GL's allowance here (docs/tolerance.md): %.3g\n",
+                compare::glAllowance(compare::profileOf(*scene)));
+  }
   const float* px = out.color.at(a.x, a.y);
   std::printf("  the pixel as rendered (%s shading): (%.9g, %.9g, %.9g)\n",
               scene->render.shade == scene::Shade::Flat     ? "flat"

@@ -31,6 +31,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -828,7 +829,7 @@ std::string fmt(double v, int digits = 3) {
 // (below the smallest decade), hollow. The Pareto front: ringed points joined by a step line.
 std::string logLogChart(const std::vector<ChartSeries>& series, const std::string& yLabel,
                         double yZeroFloor) {
-  const double width = 640, height = 360, left = 70, right = 190, top = 16, bottom = 46;
+  const double width = 820, height = 400, left = 70, right = 180, top = 16, bottom = 46;
   double x0 = std::numeric_limits<double>::max(), x1 = 0, y0 = x0, y1 = 0;
   for (const auto& s : series)
     for (const auto& p : s.points) {
@@ -1030,7 +1031,7 @@ std::string shadingSection(const ShadingStudy& st,
       << compare::formatMs(st.glContext) << " (each point creates its own).";
   if (!st.glMissing.empty()) h << " GL: " << compare::htmlEscape(st.glMissing) << ".";
   h << "</p><h3>The answer</h3><ul>";
-  for (Metric m : {kInterior, kMean, kMax})
+  for (Metric m : {kInterior, kMean})
     for (const std::string& line : conclusion(st, m, answers[m]))
       h << "<li>" << compare::htmlEscape(line) << "</li>";
   h << "</ul>";
@@ -1250,6 +1251,8 @@ int runStudy(const StudyArgs& a) {
     for (const auto& v : st.variants)
       if (renderer.empty() && v.name == "GL llvmpipe" && !v.renderer.empty()) renderer = v.renderer;
   const char* lpThreads = std::getenv("LP_NUM_THREADS");
+  double load[3] = {-1, -1, -1};  // the machine may be shared: timings are as loaded as this
+  if (::getloadavg(load, 3) < 1) load[0] = -1;
   json report{{"provenance",
                {{"gl", renderer},
                 {"lightlab commit", LIGHTLAB_COMMIT},
@@ -1258,6 +1261,7 @@ int runStudy(const StudyArgs& a) {
                 {"hardware threads", std::thread::hardware_concurrency()},
                 {"LP_NUM_THREADS", lpThreads ? lpThreads : "unset (llvmpipe uses every core)"},
                 {"reference threads", a.threads},
+                {"load average (1 min) at the end", load[0]},
                 {"runs", a.runs}}},
               {"truth", "the reference in long double on the same inputs (error 0 by definition)"},
               {"seconds", total}};
@@ -1277,7 +1281,9 @@ int runStudy(const StudyArgs& a) {
     << "; CPU " << cpuFeatures() << ", " << std::thread::hardware_concurrency()
     << " hardware threads, LP_NUM_THREADS " << compare::htmlEscape(lpThreads ? lpThreads : "unset")
     << ", reference threads " << (a.threads ? std::to_string(a.threads) : std::string("all"))
-    << "; commit " << LIGHTLAB_COMMIT << "; " << fmt(total, 4) << " s in all.</p>";
+    << "; load average " << (load[0] >= 0 ? fmt(load[0]) : std::string("unknown"))
+    << " at the end (timings are of a machine that busy); commit " << LIGHTLAB_COMMIT << "; "
+    << fmt(total, 4) << " s in all.</p>";
   if (!a.noShading) h << shadingSection(shading, answers);
   if (!studies.empty()) {
     // The Pareto fronts at a glance: per scene, the variants no other beats in both.

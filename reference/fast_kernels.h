@@ -113,6 +113,8 @@ struct RasterConfig {
 template <class T>
 struct Tile {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the pixels [x0, x1) × [y0, y1) of the buffer
+  // Rows [dirtyBegin, dirtyEnd) (of the tile) may hold fragments: what the next clear clears.
+  int dirtyBegin = 0, dirtyEnd = kTileSize;
   alignas(64) std::uint32_t depth[kTilePixels];
   alignas(64) std::int32_t object[kTilePixels];
   alignas(64) std::int32_t triangle[kTilePixels];

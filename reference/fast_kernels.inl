@@ -471,23 +471,114 @@ LL_INLINE PlaneT<T> plane(const Setup<T>& s, T a0, T a1, T a2) {
   return p;
 }
 
-#ifdef LIGHTLAB_FAST_COUNTERS
-}  // namespace
-std::size_t gScanned, gCovered, gPassed, gSetups, gRows, gCalls;
-namespace {
-#endif
+// A triangle's planes (Rasterizer::triangle): depth in float, 1/w and the attributes in T.
+template <class T>
+struct Planes {
+  PlaneT<float> z;
+  PlaneT<T> w;
+  F8 c0, cdx, cdy;  // T = float: the colour planes side by side (primary rgba, secondary rgba)
+  PlaneT<T> color[8];  // other T
+  PlaneT<T> surface[6];
+  T flat[4];
+};
+
+// The covered pixels of `rows` rows from (bx0, by0): bit j of coverage[y] is pixel
+// (bx0 + j, by0 + y). Depth test, then what the fragment writes, shading known at compile time:
+// Mode 0 flat, 1 smooth, 2 none (Phong: lit after the tile's triangles).
+template <class T, int Mode, bool Separate, bool UnitW, bool KeepSurface>
+std::size_t shadePixels(const RasterConfig& cfg, const Planes<T>& p, const std::uint64_t* coverage,
+                        int rows, int bx0, int by0, Tile<T>& tile, std::int32_t object,
+                        std::int32_t meshTriangle, bool front) {
+  std::size_t fragments = 0;
+  const bool depthTest = cfg.depthTest, writeTriangle = cfg.writeTriangle;
+  const bool writeFacing = cfg.writeFacing;
+  const std::uint8_t facing = front ? 1 : 0;
+  constexpr bool kNeedW = (Mode == 1 || KeepSurface) && !UnitW;
+  for (int y = 0; y < rows; ++y) {
+    std::uint64_t bits = coverage[y];
+    if (bits == 0) continue;
+    const int py = by0 + y;
+    const float pyF = float(py);
+    const T pyT = T(py);
+    const int rowBase = (py - tile.y0) * kTileSize - tile.x0;
+    do {
+      const int px = bx0 + __builtin_ctzll(bits);
+      bits &= bits - 1;
+      const int ti = rowBase + px;
+      const std::uint32_t z = depth24(p.z.at(float(px), pyF));
+      if (depthTest) {
+        if (!(z < tile.depth[ti])) continue;  // GL_LESS
+        tile.depth[ti] = z;
+      }
+      ++fragments;
+      tile.object[ti] = object;
+      if (writeTriangle) tile.triangle[ti] = meshTriangle;
+      if (writeFacing) tile.frontFacing[ti] = facing;
+      const T pxT = T(px);
+      T oneOverW = T(1);
+      if constexpr (kNeedW) oneOverW = T(1) / p.w.at(pxT, pyT);
+      T* out = tile.colour + std::ptrdiff_t(ti) * 4;
+      if constexpr (Mode == 0) {
+        for (int k = 0; k < 4; ++k) out[k] = p.flat[k];
+      } else if constexpr (Mode == 1) {
+        T c[8];
+        if constexpr (sizeof(T) == sizeof(float)) {
+          // Plane::at per lane, times 1/w (exactly 1 when UnitW).
+          F8 v = fma8(p.cdy, splat(pyT), fma8(p.cdx, splat(pxT), p.c0));
+          if constexpr (!UnitW) v = v * splat(oneOverW);
+          store8(c, v);
+        } else {
+          for (int k = 0; k < (Separate ? 8 : 4); ++k) c[k] = p.color[k].at(pxT, pyT) * oneOverW;
+        }
+        if constexpr (Separate) {  // fragmentColor: primary + secondary rgb, primary alpha
+          out[0] = c[0] + c[4];
+          out[1] = c[1] + c[5];
+          out[2] = c[2] + c[6];
+          out[3] = c[3];
+        } else {
+          for (int k = 0; k < 4; ++k) out[k] = c[k];
+        }
+      }
+      if constexpr (KeepSurface) {
+        T q[6];
+        for (int k = 0; k < 6; ++k) q[k] = p.surface[k].at(pxT, pyT) * oneOverW;
+        // normalizeVector: v·(1/sqrt(dot3(v, v))), dot3 ((z·z + y·y) + x·x).
+        const T inverseLength = T(1) / sqrtT((q[5] * q[5] + q[4] * q[4]) + q[3] * q[3]);
+        T* o = tile.surface + std::ptrdiff_t(ti) * 6;
+        o[0] = q[0];
+        o[1] = q[1];
+        o[2] = q[2];
+        o[3] = q[3] * inverseLength;
+        o[4] = q[4] * inverseLength;
+        o[5] = q[5] * inverseLength;
+      }
+    } while (bits != 0);
+  }
+  return fragments;
+}
+
+template <class T>
+using ShadeFn = std::size_t (*)(const RasterConfig&, const Planes<T>&, const std::uint64_t*, int,
+                                int, int, Tile<T>&, std::int32_t, std::int32_t, bool);
+
+template <class T, int Mode, bool Separate>
+ShadeFn<T> pickShade(bool unitW, bool keepSurface) {
+  if (keepSurface)
+    return unitW ? &shadePixels<T, Mode, Separate, true, true>
+                 : &shadePixels<T, Mode, Separate, false, true>;
+  return unitW ? &shadePixels<T, Mode, Separate, true, false>
+               : &shadePixels<T, Mode, Separate, false, false>;
+}
+
 template <class T>
 std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, Tile<T>& tile) {
-#ifdef LIGHTLAB_FAST_COUNTERS
-  ++gCalls;
-#endif
   // snapTriangle, setupTriangle: area in fixed point, turned when negative (v0 ↔ v1).
   std::int64_t X[3] = {tri.v[0].window->sx, tri.v[1].window->sx, tri.v[2].window->sx};
   std::int64_t Y[3] = {tri.v[0].window->sy, tri.v[1].window->sy, tri.v[2].window->sy};
-  std::int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
+  const std::int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
   if (area == 0) return 0;
   const bool ccwIsFront = cfg.yDown;
-  int order[3] = {0, 1, 2};
+  int first = 0, second = 1;  // the input vertices llvmpipe uses as v0, v1
   bool front = ccwIsFront;
   if (area < 0) {
     std::int64_t t = X[0];
@@ -496,8 +587,8 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
     t = Y[0];
     Y[0] = Y[1];
     Y[1] = t;
-    order[0] = 1;
-    order[1] = 0;
+    first = 1;
+    second = 0;
     front = !ccwIsFront;
   }
   if ((cfg.cull == CullMode::Back && !front) || (cfg.cull == CullMode::Front && front)) return 0;
@@ -531,151 +622,10 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
   if (by1 > tile.y1 - 1) by1 = tile.y1 - 1;
   if (bx1 < bx0 || by1 < by0) return 0;
 
-#ifdef LIGHTLAB_FAST_COUNTERS
-  ++gSetups;
-  gRows += by1 - by0 + 1;
-#endif
-  const VertexRef<T>* v[3] = {&tri.v[order[0]], &tri.v[order[1]], &tri.v[order[2]]};
-  const WindowPoint& w0 = *v[0]->window;
-  const WindowPoint& w1 = *v[1]->window;
-  const WindowPoint& w2 = *v[2]->window;
-  const int side = cfg.twoSide && !front ? 1 : 0;  // lp_twoside
-  const std::ptrdiff_t sideOffset = std::ptrdiff_t(side) * cfg.colourSideStride;
-
-  // The planes, set up at the first covered pixel: many calls cover none (slivers, and the
-  // part of a triangle's box in a tile the triangle does not reach).
-  bool planesReady = false;
-  PlaneT<float> zPlane{};
-  PlaneT<T> wPlane{};
-  PlaneT<T> color[8];
-  struct {
-    F8 a0, dadx, dady;
-  } colour8{};  // T = float: the colour planes as 8 lanes
-  PlaneT<T> surface[6];
-  T flatColor[4] = {T(0), T(0), T(0), T(0)};
-  const int colorPlanes = cfg.separate ? 8 : 4;
-  const bool needW = cfg.smooth || cfg.keepSurface;
-  // 1/w of every pixel is exactly 1 when the three 1/w are (ortho): the plane of 1/w is then
-  // a0 = 1 with slopes ±0, so fma(±0, py, fma(±0, px, 1)) = 1, 1/1 = 1, and a·1 = a.
-  bool unitW = false;
-  auto setUpPlanes = [&] {
-    planesReady = true;
-    // Depth: the float plane of the window z.
-    const Setup<float> geometry = planeSetup<float>(w0, w1, w2);
-    zPlane = plane<float>(geometry, w0.z, w1.z, w2.z);
-    // Attributes in T from the same float positions.
-    Setup<T> s;
-    if constexpr (sizeof(T) == sizeof(float))
-      s = geometry;
-    else
-      s = planeSetup<T>(w0, w1, w2);
-    const T invW[3] = {T(w0.invW), T(w1.invW), T(w2.invW)};
-    const bool finite = s.dx01Ooa - s.dx01Ooa == T(0) && s.dy01Ooa - s.dy01Ooa == T(0) &&
-                        s.dx20Ooa - s.dx20Ooa == T(0) && s.dy20Ooa - s.dy20Ooa == T(0) &&
-                        s.x0Center - s.x0Center == T(0) && s.y0Center - s.y0Center == T(0);
-    unitW = finite && invW[0] == T(1) && invW[1] == T(1) && invW[2] == T(1);
-    if (needW && !unitW) wPlane = plane<T>(s, invW[0], invW[1], invW[2]);
-    if (cfg.smooth) {
-      const T* a0 = v[0]->colour + sideOffset;
-      const T* a1 = v[1]->colour + sideOffset;
-      const T* a2 = v[2]->colour + sideOffset;
-      if constexpr (sizeof(T) == sizeof(float)) {
-        // The colour planes side by side in 8 lanes (primary rgba, secondary rgba): makePlane's
-        // operations lane by lane.
-        F8 A0{}, A1{}, A2{};
-        for (int k = 0; k < colorPlanes; ++k) {
-          A0[k] = a0[k];
-          A1[k] = a1[k];
-          A2[k] = a2[k];
-        }
-        A0 = A0 * splat(invW[0]);
-        A1 = A1 * splat(invW[1]);
-        A2 = A2 * splat(invW[2]);
-        const F8 da01 = A0 - A1, da20 = A2 - A0;
-        colour8.dadx = da01 * splat(s.dy20Ooa) - da20 * splat(s.dy01Ooa);
-        colour8.dady = da20 * splat(s.dx01Ooa) - da01 * splat(s.dx20Ooa);
-        colour8.a0 = A0 - (colour8.dadx * splat(s.x0Center) + colour8.dady * splat(s.y0Center));
-      } else {
-        for (int k = 0; k < colorPlanes; ++k)
-          color[k] = plane<T>(s, a0[k] * invW[0], a1[k] * invW[1], a2[k] * invW[2]);
-      }
-    }
-    if (cfg.keepSurface) {
-      for (int k = 0; k < 6; ++k)
-        surface[k] = plane<T>(s, v[0]->surface[k] * invW[0], v[1]->surface[k] * invW[1],
-                              v[2]->surface[k] * invW[2]);
-    }
-    if (cfg.flat) {
-      const T* p = tri.provoking + sideOffset;  // fragmentColor(provoking.color[side])
-      if (cfg.separate) {
-        flatColor[0] = p[0] + p[4];
-        flatColor[1] = p[1] + p[5];
-        flatColor[2] = p[2] + p[6];
-        flatColor[3] = p[3];
-      } else {
-        for (int k = 0; k < 4; ++k) flatColor[k] = p[k];
-      }
-    }
-  };
-
-  std::size_t fragments = 0;
-  // One covered pixel: the depth test, then what the fragment writes (Rasterizer::triangle).
-  auto fragment = [&](int px, int py) LL_INLINE_LAMBDA {
-    const int ti = (py - tile.y0) * kTileSize + (px - tile.x0);
-    const float pxF = float(px), pyF = float(py);
-    const std::uint32_t z = depth24(zPlane.at(pxF, pyF));
-    if (cfg.depthTest) {
-      if (!(z < tile.depth[ti])) return;  // GL_LESS
-      tile.depth[ti] = z;
-    }
-    ++fragments;
-    tile.object[ti] = tri.object;
-    if (cfg.writeTriangle) tile.triangle[ti] = tri.meshTriangle;
-    if (cfg.writeFacing) tile.frontFacing[ti] = front ? 1 : 0;
-    const T pxT = T(px), pyT = T(py);
-    T oneOverW = T(1);
-    if (needW && !unitW) oneOverW = T(1) / wPlane.at(pxT, pyT);
-    T* out = tile.colour + std::ptrdiff_t(ti) * 4;
-    if (cfg.flat) {
-      for (int k = 0; k < 4; ++k) out[k] = flatColor[k];
-    } else if (cfg.smooth) {
-      T p[8];
-      if constexpr (sizeof(T) == sizeof(float)) {
-        // Plane::at per lane, times 1/w (skipped when it is exactly 1).
-        F8 c = fma8(colour8.dady, splat(pyT), fma8(colour8.dadx, splat(pxT), colour8.a0));
-        if (!unitW) c = c * splat(oneOverW);
-        store8(p, c);
-      } else {
-        for (int k = 0; k < colorPlanes; ++k) p[k] = color[k].at(pxT, pyT) * oneOverW;
-      }
-      if (cfg.separate) {
-        out[0] = p[0] + p[4];
-        out[1] = p[1] + p[5];
-        out[2] = p[2] + p[6];
-        out[3] = p[3];
-      } else {
-        for (int k = 0; k < 4; ++k) out[k] = p[k];
-      }
-    }
-    if (cfg.keepSurface) {
-      T q[6];
-      for (int k = 0; k < 6; ++k) q[k] = surface[k].at(pxT, pyT) * oneOverW;
-      // normalizeVector: v·(1/sqrt(dot3(v, v))), dot3 ((z·z + y·y) + x·x).
-      const T inverseLength = T(1) / sqrtT((q[5] * q[5] + q[4] * q[4]) + q[3] * q[3]);
-      T* o = tile.surface + std::ptrdiff_t(ti) * 6;
-      o[0] = q[0];
-      o[1] = q[1];
-      o[2] = q[2];
-      o[3] = q[3] * inverseLength;
-      o[4] = q[4] * inverseLength;
-      o[5] = q[5] * inverseLength;
-    }
-  };
-
-  // Coverage: E_i(px, py) = c_i − dcdx_i·256·px + dcdy_i·256·py > 0 for the three edges, exact
-  // integers. Where every value over the box (linear, so bounded by its corners, the last
-  // 8-pixel group included) is within ±2²⁹, 8 pixels at a time in 32 bits; else one at a time
-  // in 64.
+  // Coverage, one 64-bit mask per row of the box (at most a tile: 64 × 64): the three
+  // E_i(px, py) = c_i − dcdx_i·256·px + dcdy_i·256·py > 0, exact integers. Where every value
+  // over the box (linear, so bounded by its corners, the last 8-pixel group included) is within
+  // ±2²⁹: 8 pixels at a time in 32 bits, a row a step; else one at a time in 64.
   const std::int64_t kOne = std::int64_t(1) << kSubpixelBits;
   std::int64_t stepX[3], stepY[3], origin[3];  // origin: E at (bx0, by0)
   for (int i = 0; i < 3; ++i) {
@@ -683,62 +633,143 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
     stepY[i] = dcdy[i] * kOne;
     origin[i] = c[i] - stepX[i] * bx0 + stepY[i] * by0;
   }
-  const std::int64_t columns = bx1 - bx0 + 1;
-  const std::int64_t groups = (columns + 7) / 8;
-  const std::int64_t lastX = groups * 8 - 1, lastY = by1 - by0;
+  const int columns = int(bx1 - bx0 + 1), rows = int(by1 - by0 + 1);
+  const int groups = (columns + 7) / 8;
+  const std::int64_t lastX = std::int64_t(groups) * 8 - 1, lastY = rows - 1;
   bool narrow = true;
   constexpr std::int64_t kLimit = std::int64_t(1) << 29;
-  for (int i = 0; i < 3 && narrow; ++i) {
-    const std::int64_t corners[4] = {origin[i], origin[i] - stepX[i] * lastX,
-                                     origin[i] + stepY[i] * lastY,
-                                     origin[i] - stepX[i] * lastX + stepY[i] * lastY};
-    for (std::int64_t e : corners) narrow = narrow && e < kLimit && e > -kLimit;
+  for (int i = 0; i < 3; ++i) {
+    const std::int64_t right = origin[i] - stepX[i] * lastX, down = stepY[i] * lastY;
+    const std::int64_t lo = (origin[i] < right ? origin[i] : right) + (down < 0 ? down : 0);
+    const std::int64_t hi = (origin[i] > right ? origin[i] : right) + (down > 0 ? down : 0);
+    narrow = narrow && lo > -kLimit && hi < kLimit;
   }
-#ifdef LIGHTLAB_FAST_COUNTERS
-  if (narrow) ++gPassed; else ++gScanned;
-#endif
+  std::uint64_t coverage[kTileSize];
+  std::uint64_t any = 0;
   if (narrow) {
-    // Column groups of 8, rows inside: each edge vector steps by dcdy·256 a row, in 32 bits.
     const I8 lane{0, 1, 2, 3, 4, 5, 6, 7};
-    for (std::int64_t g = 0; g < groups; ++g) {
-      I8 e[3], rowStep[3];
-      for (int i = 0; i < 3; ++i) {
-        e[i] = (I8{} + std::int32_t(origin[i] - stepX[i] * (8 * g))) - lane * std::int32_t(stepX[i]);
-        rowStep[i] = I8{} + std::int32_t(stepY[i]);
-      }
-      const std::int64_t remaining = columns - 8 * g;
-      const unsigned valid = remaining < 8 ? (1u << remaining) - 1u : 0xFFu;
-      const int px0 = int(bx0 + 8 * g);
-      const I8 zero{};
-      for (std::int64_t y = 0; y <= lastY; ++y) {
-        unsigned bits = movemask8((e[0] > zero) & (e[1] > zero) & (e[2] > zero)) & valid;
+    I8 rowStep[3], start[3];
+    for (int i = 0; i < 3; ++i) {
+      rowStep[i] = I8{} + std::int32_t(stepY[i]);
+      start[i] = (I8{} + std::int32_t(origin[i])) - lane * std::int32_t(stepX[i]);
+    }
+    const I8 zero{};
+    for (int g = 0; g < groups; ++g) {
+      I8 e[3];
+      for (int i = 0; i < 3; ++i) e[i] = start[i] - std::int32_t(stepX[i] * (8 * g));
+      const unsigned valid = columns - 8 * g < 8 ? (1u << (columns - 8 * g)) - 1u : 0xFFu;
+      for (int y = 0; y < rows; ++y) {
+        const std::uint64_t bits =
+            movemask8((e[0] > zero) & (e[1] > zero) & (e[2] > zero)) & valid;
         e[0] += rowStep[0];
         e[1] += rowStep[1];
         e[2] += rowStep[2];
-        if (bits == 0) continue;
-        if (!planesReady) setUpPlanes();
-        const int py = int(by0 + y);
-        do {
-          const int b = __builtin_ctz(bits);
-          bits &= bits - 1;
-          fragment(px0 + b, py);
-        } while (bits != 0);
+        coverage[y] = g == 0 ? bits : coverage[y] | bits << (8 * g);
+        any |= bits;
       }
     }
   } else {
-    for (std::int64_t py = by0; py <= by1; ++py) {
+    for (int y = 0; y < rows; ++y) {
       std::int64_t e[3];
-      for (int i = 0; i < 3; ++i) e[i] = c[i] - stepX[i] * bx0 + stepY[i] * py;
-      for (std::int64_t px = bx0; px <= bx1; ++px) {
-        const bool covered = (e[0] > 0) & (e[1] > 0) & (e[2] > 0);
+      for (int i = 0; i < 3; ++i) e[i] = origin[i] + stepY[i] * y;
+      std::uint64_t bits = 0;
+      for (int x = 0; x < columns; ++x) {
+        if ((e[0] > 0) & (e[1] > 0) & (e[2] > 0)) bits |= std::uint64_t(1) << x;
         e[0] -= stepX[0];
         e[1] -= stepX[1];
         e[2] -= stepX[2];
-        if (!covered) continue;
-        if (!planesReady) setUpPlanes();
-        fragment(int(px), int(py));
       }
+      coverage[y] = bits;
+      any |= bits;
     }
+  }
+  if (any == 0) return 0;  // slivers, and boxes reaching into tiles the triangle does not
+
+  // The planes (Rasterizer::triangle), from the vertices in llvmpipe's order.
+  const VertexRef<T>& v0 = tri.v[first];
+  const VertexRef<T>& v1 = tri.v[second];
+  const VertexRef<T>& v2 = tri.v[2];
+  const WindowPoint& w0 = *v0.window;
+  const WindowPoint& w1 = *v1.window;
+  const WindowPoint& w2 = *v2.window;
+  const int side = cfg.twoSide && !front ? 1 : 0;  // lp_twoside
+  const std::ptrdiff_t sideOffset = std::ptrdiff_t(side) * cfg.colourSideStride;
+  const int colorPlanes = cfg.separate ? 8 : 4;
+  Planes<T> p;
+  const Setup<float> geometry = planeSetup<float>(w0, w1, w2);
+  p.z = plane<float>(geometry, w0.z, w1.z, w2.z);  // depth: the float plane of the window z
+  Setup<T> s;  // the attributes: in T, from the same float positions
+  if constexpr (sizeof(T) == sizeof(float))
+    s = geometry;
+  else
+    s = planeSetup<T>(w0, w1, w2);
+  const T invW[3] = {T(w0.invW), T(w1.invW), T(w2.invW)};
+  // 1/w of every pixel is exactly 1 when the three 1/w are (ortho) and the setup is finite: the
+  // plane of 1/w is then a0 = 1 with slopes ±0, fma(±0, py, fma(±0, px, 1)) = 1, 1/1 = 1, a·1 = a.
+  const bool finite = s.dx01Ooa - s.dx01Ooa == T(0) && s.dy01Ooa - s.dy01Ooa == T(0) &&
+                      s.dx20Ooa - s.dx20Ooa == T(0) && s.dy20Ooa - s.dy20Ooa == T(0) &&
+                      s.x0Center - s.x0Center == T(0) && s.y0Center - s.y0Center == T(0);
+  const bool unitW = finite && invW[0] == T(1) && invW[1] == T(1) && invW[2] == T(1);
+  if (!unitW) p.w = plane<T>(s, invW[0], invW[1], invW[2]);
+  if (cfg.smooth) {
+    const T* a0 = v0.colour + sideOffset;
+    const T* a1 = v1.colour + sideOffset;
+    const T* a2 = v2.colour + sideOffset;
+    if constexpr (sizeof(T) == sizeof(float)) {
+      // makePlane lane by lane.
+      F8 A0{}, A1{}, A2{};
+      if (cfg.separate) {
+        __builtin_memcpy(&A0, a0, 8 * sizeof(float));
+        __builtin_memcpy(&A1, a1, 8 * sizeof(float));
+        __builtin_memcpy(&A2, a2, 8 * sizeof(float));
+      } else {
+        __builtin_memcpy(&A0, a0, 4 * sizeof(float));
+        __builtin_memcpy(&A1, a1, 4 * sizeof(float));
+        __builtin_memcpy(&A2, a2, 4 * sizeof(float));
+      }
+      A0 = A0 * splat(invW[0]);
+      A1 = A1 * splat(invW[1]);
+      A2 = A2 * splat(invW[2]);
+      const F8 da01 = A0 - A1, da20 = A2 - A0;
+      p.cdx = da01 * splat(s.dy20Ooa) - da20 * splat(s.dy01Ooa);
+      p.cdy = da20 * splat(s.dx01Ooa) - da01 * splat(s.dx20Ooa);
+      p.c0 = A0 - (p.cdx * splat(s.x0Center) + p.cdy * splat(s.y0Center));
+    } else {
+      for (int k = 0; k < colorPlanes; ++k)
+        p.color[k] = plane<T>(s, a0[k] * invW[0], a1[k] * invW[1], a2[k] * invW[2]);
+    }
+  }
+  if (cfg.keepSurface) {
+    for (int k = 0; k < 6; ++k)
+      p.surface[k] = plane<T>(s, v0.surface[k] * invW[0], v1.surface[k] * invW[1],
+                              v2.surface[k] * invW[2]);
+  }
+  if (cfg.flat) {
+    const T* f = tri.provoking + sideOffset;  // fragmentColor(provoking.color[side])
+    if (cfg.separate) {
+      p.flat[0] = f[0] + f[4];
+      p.flat[1] = f[1] + f[5];
+      p.flat[2] = f[2] + f[6];
+      p.flat[3] = f[3];
+    } else {
+      for (int k = 0; k < 4; ++k) p.flat[k] = f[k];
+    }
+  }
+  ShadeFn<T> shade;
+  if (cfg.flat)
+    shade = cfg.separate ? pickShade<T, 0, true>(unitW, cfg.keepSurface)
+                         : pickShade<T, 0, false>(unitW, cfg.keepSurface);
+  else if (cfg.smooth)
+    shade = cfg.separate ? pickShade<T, 1, true>(unitW, cfg.keepSurface)
+                         : pickShade<T, 1, false>(unitW, cfg.keepSurface);
+  else
+    shade = pickShade<T, 2, false>(unitW, cfg.keepSurface);
+  const std::size_t fragments = shade(cfg, p, coverage, rows, int(bx0), int(by0), tile, tri.object,
+                                      tri.meshTriangle, front);
+  if (fragments > 0) {
+    const int begin = int(by0) - tile.y0, end = int(by1) + 1 - tile.y0;
+    if (begin < tile.dirtyBegin) tile.dirtyBegin = begin;
+    if (end > tile.dirtyEnd) tile.dirtyEnd = end;
   }
   return fragments;
 }

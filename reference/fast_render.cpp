@@ -104,7 +104,6 @@ struct ThreadSpace {
   fast::Tile<T> tile;
   std::vector<T> surface;  // the tile's, kTilePixels · 6 (keepSurface)
   fast::EyeBlock<T> eye;
-  bool dirty = true;  // the tile holds something other than the cleared state
   struct Binned {
     BinEntry entry;
     int tx0, ty0, tx1, ty1;
@@ -328,7 +327,8 @@ class FastRenderer {
       if (keepSurface_ && space->surface.empty())
         space->surface.resize(std::size_t(fast::kTilePixels) * 6);
       space->tile.surface = keepSurface_ ? space->surface.data() : nullptr;
-      space->dirty = true;  // the options may differ from the last frame's
+      space->tile.dirtyBegin = 0;  // the options may differ from the last frame's: clear all
+      space->tile.dirtyEnd = kTileSize;
     }
   }
 
@@ -528,14 +528,35 @@ class FastRenderer {
             keepSurface_ ? s_->surface.data() + g * 6 : nullptr};
   }
 
+  // Clears the rows that may hold fragments (all of them after setUp).
+  // The vertices of a triangle drawn a few entries later: the tile reads them out of order.
+  static constexpr std::uint32_t kPrefetch = 6;
+  void prefetch(const BinEntry& entry) const {
+    if (entry.index & kClippedBit) return;
+    const ObjectData<T>& d = s_->objects[entry.object];
+    const std::uint32_t* index = d.mesh->indices.data() + 3 * std::size_t(entry.index);
+    for (int i = 0; i < 3; ++i) {
+      const std::size_t g = d.vertexBase + index[i];
+      __builtin_prefetch(&s_->window[g]);
+      __builtin_prefetch(s_->colour.data() + g * std::size_t(colourStride_));
+    }
+  }
+
   void clearTile(fast::Tile<T>& tile) const {
-    if (clearDepth_) std::fill_n(tile.depth, fast::kTilePixels, kDepthClear);
-    if (clearObject_) std::fill_n(tile.object, fast::kTilePixels, kNoObject);
-    if (clearTriangle_) std::fill_n(tile.triangle, fast::kTilePixels, -1);
-    if (clearFacing_) std::fill_n(tile.frontFacing, fast::kTilePixels, std::uint8_t(0));
-    for (int i = 0; i < fast::kTilePixels; ++i)
-      for (int k = 0; k < 4; ++k) tile.colour[i * 4 + k] = background_[std::size_t(k)];
-    if (tile.surface) std::fill_n(tile.surface, std::size_t(fast::kTilePixels) * 6, T(0));
+    if (tile.dirtyEnd <= tile.dirtyBegin) return;
+    const int first = tile.dirtyBegin * kTileSize;
+    const int n = (tile.dirtyEnd - tile.dirtyBegin) * kTileSize;
+    if (clearDepth_) std::fill_n(tile.depth + first, n, kDepthClear);
+    if (clearObject_) std::fill_n(tile.object + first, n, kNoObject);
+    if (clearTriangle_) std::fill_n(tile.triangle + first, n, -1);
+    if (clearFacing_) std::fill_n(tile.frontFacing + first, n, std::uint8_t(0));
+    T* colour = tile.colour + std::ptrdiff_t(first) * 4;
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 4; ++k) colour[i * 4 + k] = background_[std::size_t(k)];
+    if (tile.surface)
+      std::fill_n(tile.surface + std::ptrdiff_t(first) * 6, std::size_t(n) * 6, T(0));
+    tile.dirtyBegin = kTileSize;
+    tile.dirtyEnd = 0;
   }
 
   // Stage 3 for one tile.
@@ -547,13 +568,14 @@ class FastRenderer {
     tile.y0 = ty * kTileSize;
     tile.x1 = std::min(tile.x0 + kTileSize, out_.width);
     tile.y1 = std::min(tile.y0 + kTileSize, out_.height);
-    if (space.dirty) clearTile(tile);  // a tile that drew no fragment is still clear
+    clearTile(tile);
 
     std::size_t fragments = 0;
     for (std::size_t c = 0; c < s.chunkCount; ++c) {
       const Chunk<T>& chunk = s.chunks[c];
       const std::uint32_t begin = chunk.offsets[tileIndex], end = chunk.offsets[tileIndex + 1];
       for (std::uint32_t e = begin; e < end; ++e) {
+        if (e + kPrefetch < end) prefetch(chunk.entries[e + kPrefetch]);
         const BinEntry& entry = chunk.entries[e];
         const ObjectData<T>& d = s.objects[entry.object];
         fast::TriangleRef<T> tri;
@@ -574,7 +596,6 @@ class FastRenderer {
       }
     }
     if (phong_ && fragments > 0) lightPixels(tile, space.eye);
-    space.dirty = fragments > 0;
 
     fast::TileOutput<T> o;
     o.width = out_.width;

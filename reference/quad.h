@@ -184,8 +184,8 @@ QuadBound<M> operator*(const QuadBound<M>& a, const QuadBound<M>& b) {
   if ((exactZero(a) && !b.unbounded) || (exactZero(b) && !a.unbounded)) return {v, 0.0L, u, n};
   if (exactUnit(a)) return {v, b.error, u, n};
   if (exactUnit(b)) return {v, a.error, u, n};
-  const long double prop = magnitude(a.value) * b.error + magnitude(b.value) * a.error +
-                           a.error * b.error;
+  const long double prop =
+      magnitude(a.value) * b.error + magnitude(b.value) * a.error + a.error * b.error;
   return rounded<M>(v, prop, M::underflow, u, n);
 }
 // z = x/y: u|z| + (1 + u)(e_x + |z|e_y)/(|y| − e_y) + η; unbounded when e_y ≥ |y|.
@@ -270,12 +270,14 @@ struct ScalarOps<QuadBound<M>> {
   }
   // max(x, 0) and the [0, 1] clamp: monotone, non-expansive: the image of [x − e, x + e].
   static B maxZero(const B& x) {
-    return monotone(x, [](long double t) { return t > 0.0L ? t : 0.0L; },
-                    ScalarOps<Quad>::maxZero(x.value), false);
+    return monotone(
+        x, [](long double t) { return t > 0.0L ? t : 0.0L; }, ScalarOps<Quad>::maxZero(x.value),
+        false);
   }
   static B clampUnit(const B& x) {
-    return monotone(x, [](long double t) { return t > 0.0L ? (t < 1.0L ? t : 1.0L) : 0.0L; },
-                    ScalarOps<Quad>::clampUnit(x.value), true);
+    return monotone(
+        x, [](long double t) { return t > 0.0L ? (t < 1.0L ? t : 1.0L) : 0.0L; },
+        ScalarOps<Quad>::clampUnit(x.value), true);
   }
   // x > 0 ? a : 0: where the model's x may fall on the other side of 0, off by the whole of a.
   static B ifPositive(const B& x, const B& a) {

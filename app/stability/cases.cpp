@@ -39,7 +39,9 @@ D3 withDot(const D3& l, const D3& side, double c) {
 }
 // θ with 1 − cos θ = 2^-k: the distance from a power's peak.
 double fromPeak(int k) { return std::acos(1.0 - std::ldexp(1.0, -k)); }
-std::string signedPow2(double sign, int k) { return (sign < 0 ? "-2^-" : "+2^-") + std::to_string(k); }
+std::string signedPow2(double sign, int k) {
+  return (sign < 0 ? "-2^-" : "+2^-") + std::to_string(k);
+}
 
 std::uint64_t hashName(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -139,6 +141,7 @@ class Maker {
     r.invalid = c_.scene;
     edit(r.invalid);
     r.call = std::move(call);
+    r.value = c_.what.substr(c_.what.find("refuse ") + 7);
     c_.refusal = std::move(r);
   }
 
@@ -176,8 +179,7 @@ Case specularPeakDirectional(std::uint64_t seed) {
 
 // Positional light; ĥ per vertex: local viewer normalize(VP + VE), or VP + (0,0,1).
 Case specularPeakPositional(std::uint64_t seed, bool localViewer) {
-  Maker m(seed,
-          localViewer ? "specular-128-peak-local-viewer" : "specular-128-peak-positional",
+  Maker m(seed, localViewer ? "specular-128-peak-local-viewer" : "specular-128-peak-positional",
           Family::Stiff,
           localViewer ? "(n·h)^128 near the peak, positional light, local viewer"
                       : "(n·h)^128 near the peak, positional light, infinite viewer",
@@ -240,8 +242,8 @@ Case spotPeak(std::uint64_t seed, bool attenuated) {
 
 // n·L → 0: L exactly along x (every product with a zero is exact, §2.1.1, so the sign of n·L is
 // certain and f_i is decided), or a generic direction (the sign is uncertain near 0).
-Case nlZero(std::uint64_t seed, const std::string& name, double sign, bool generic,
-            bool positional, float shininess) {
+Case nlZero(std::uint64_t seed, const std::string& name, double sign, bool generic, bool positional,
+            float shininess) {
   Maker m(seed, name, Family::Stiff,
           std::string("n·L = ") + (sign > 0 ? "+" : "-") + "2^-k" +
               (generic ? ", generic direction" : ", L along an axis") +
@@ -518,7 +520,8 @@ Case attenuationCoefficients(std::uint64_t seed, bool huge) {
     scene::Light& light = m.positional(p);
     const float tiny = std::ldexp(1.0f, -30);
     light.attenuation = glm::vec3(tiny, tiny, tiny);
-    light.diffuse = glm::vec4(std::ldexp(1.0f, -20), std::ldexp(1.0f, -21), std::ldexp(1.0f, -22), 1);
+    light.diffuse =
+        glm::vec4(std::ldexp(1.0f, -20), std::ldexp(1.0f, -21), std::ldexp(1.0f, -22), 1);
     m.material().diffuse = kWhite;
   }
   const D3 dir = unit(D3(0.3, -0.2, -0.93));
@@ -685,8 +688,8 @@ Case positions2p32(std::uint64_t seed) {
   m.material().diffuse = kDiffuse;
   m.material().specular = kSpecular;
   m.material().shininess = 16.0f;
-  const D3 vs[] = {{-b, -b, -b}, {b, b, -b}, {0.5 * b, -b, -0.5 * b}, {-b, 0.25 * b, -b},
-                   {b, -0.5 * b, -b}, {0, 0, -b}};
+  const D3 vs[] = {{-b, -b, -b},       {b, b, -b},        {0.5 * b, -b, -0.5 * b},
+                   {-b, 0.25 * b, -b}, {b, -0.5 * b, -b}, {0, 0, -b}};
   int i = 0;
   for (const D3& v : vs) {
     const D3 vp = unit(D3(f3(D3(b, 0.5 * b, -b))) - v);
@@ -715,8 +718,8 @@ Case normals2p32(std::uint64_t seed, int variant) {
   const double b = std::ldexp(1.0, 32);
   if (variant == 0) {
     light.diffuse = kWhite;
-    m.material().diffuse = glm::vec4(std::ldexp(0.8f, -33), std::ldexp(0.6f, -33),
-                                     std::ldexp(0.4f, -33), 1.0f);
+    m.material().diffuse =
+        glm::vec4(std::ldexp(0.8f, -33), std::ldexp(0.6f, -33), std::ldexp(0.4f, -33), 1.0f);
     m.material().specular = glm::vec4(std::ldexp(0.9f, -33), std::ldexp(0.7f, -33), 0.0f, 1.0f);
     m.material().shininess = 1.0f;
   } else if (variant == 1) {
@@ -732,7 +735,8 @@ Case normals2p32(std::uint64_t seed, int variant) {
     m.material().shininess = 50.0f;
   }
   for (int j = 0; j < 10; ++j)
-    m.probe(D3(0, 0, -3), b * tilt(h, D3(1, 0, 0), 0.12 * j), "|n| = 2^32, normal " + std::to_string(j));
+    m.probe(D3(0, 0, -3), b * tilt(h, D3(1, 0, 0), 0.12 * j),
+            "|n| = 2^32, normal " + std::to_string(j));
   for (int j = 0; j < 4; ++j)
     m.probe(D3(0, 0, -3), b * tilt(h, m.random().direction(), m.random().uniform(0, 1.2)),
             "random normal");
@@ -780,9 +784,11 @@ Case denormalNormals(std::uint64_t seed) {
   m.material().specular = kSpecular;
   m.material().shininess = 1.0f;
   const float d = 1e-40f;
-  const glm::vec3 ns[] = {{d, 0, 0}, {0, d, 0}, {0, 0, d}, {d, d, d}, {-d, -d, -d}, {3 * d, -d, 2 * d}};
+  const glm::vec3 ns[] = {{d, 0, 0}, {0, d, 0},    {0, 0, d},
+                          {d, d, d}, {-d, -d, -d}, {3 * d, -d, 2 * d}};
   int i = 0;
-  for (const glm::vec3& n : ns) m.probe(glm::vec3(0, 0, -3), n, "denormal normal " + std::to_string(i++));
+  for (const glm::vec3& n : ns)
+    m.probe(glm::vec3(0, 0, -3), n, "denormal normal " + std::to_string(i++));
   return m.c();
 }
 
@@ -915,9 +921,9 @@ Case zeroNormal(std::uint64_t seed, bool normalize) {
 // Shininess 0: (n⊙ĥ)^0 = 0⁰ = 1 (§2.1.1), so the specular term is f_i·s_cm·s_cli wherever
 // n·VP > 0, also where n·ĥ ≤ 0.
 Case shininessZero(std::uint64_t seed, int variant) {
-  const char* names[] = {"shininess-0-directional",     "shininess-0-attenuated",
-                         "shininess-0-spot",            "shininess-0-two-sided-front",
-                         "shininess-0-two-sided-back",  "shininess-0-directional-spot"};
+  const char* names[] = {"shininess-0-directional",    "shininess-0-attenuated",
+                         "shininess-0-spot",           "shininess-0-two-sided-front",
+                         "shininess-0-two-sided-back", "shininess-0-directional-spot"};
   const char* whats[] = {
       "shininess 0, directional light: specular = f_i·s, n·h > 0, = 0 and < 0",
       "shininess 0 with an attenuated light (k0 = 2)",
@@ -963,8 +969,9 @@ Case shininessZero(std::uint64_t seed, int variant) {
   for (double a : as) {
     const D3 n(std::cos(a), 0.0, std::sin(a));
     const bool back = variant == 4;
-    m.probe(v, back ? -n : n, (back ? "back, -n = " : "n = ") + std::string("(cos a, 0, sin a), a = ") +
-                                  std::to_string(a),
+    m.probe(v, back ? -n : n,
+            (back ? "back, -n = " : "n = ") + std::string("(cos a, 0, sin a), a = ") +
+                std::to_string(a),
             back);
   }
   return m.c();
@@ -1006,7 +1013,8 @@ Case spotCutoff(std::uint64_t seed, int cutoff) {
   };
   if (cutoff == 0) {
     at(0.0, "on the axis");
-    for (int k : {4, 8, 12, 16, 20, 24}) at(std::ldexp(1.0, -k), "2^-" + std::to_string(k) + " rad");
+    for (int k : {4, 8, 12, 16, 20, 24})
+      at(std::ldexp(1.0, -k), "2^-" + std::to_string(k) + " rad");
     at(0.5, "0.5 rad");
   } else {
     for (double deg : {0.0, 45.0, 80.0, 89.0, 90.0, 91.0, 100.0, 135.0, 179.0})
@@ -1038,16 +1046,22 @@ Case spotCutoff180(std::uint64_t seed) {
 
 Case eightLights(std::uint64_t seed, bool saturated) {
   Maker m(seed, saturated ? "eight-lights-1024" : "eight-lights-mixed", Family::Extreme,
-          saturated ? "eight lights of diffuse ±1024: sums far outside [0, 1] and cancelling"
+          saturated ? "eight lights of diffuse ±1024 in cancelling pairs: the colour ≈ 0.5"
                     : "eight lights of every kind, local viewer, two-sided, separate specular, "
                       "GL_NORMALIZE",
           "Σ over eight lights (GL_MAX_LIGHTS ≥ 8, §2.14.1)");
   Random& r = m.random();
   if (saturated) {
-    for (int i = 0; i < 8; ++i) {
-      scene::Light& light = m.directional(unit(D3(0.1 * i - 0.3, 0.2, 1.0)));
-      const float s = i % 2 == 0 ? 1024.0f : -1024.0f + float(i);
-      light.diffuse = glm::vec4(s, s * 0.999f, s * 1.001f, 1.0f);
+    // Four pairs along four directions: +1024 and -(1024 - (i + 1)/16): each pair leaves
+    // (i + 1)/16·(n·L_i), the sum ≈ 0.5 from terms of 1024 (condition ≈ 10⁴).
+    for (int i = 0; i < 4; ++i) {
+      const D3 l = unit(D3(0.1 * i - 0.15, 0.2, 1.0));
+      const float small = float(i + 1) / 16.0f;
+      scene::Light& plus = m.directional(l);
+      plus.diffuse = glm::vec4(1024.0f, 1024.0f, 1024.0f, 1.0f);
+      scene::Light& minus = m.directional(l);
+      minus.diffuse = glm::vec4(-(1024.0f - small), -(1024.0f - 0.5f * small),
+                                -(1024.0f - 0.25f * small), 1.0f);
     }
     m.material().diffuse = kWhite;
   } else {
@@ -1080,9 +1094,9 @@ Case eightLights(std::uint64_t seed, bool saturated) {
   }
   for (int j = 0; j < 14; ++j) {
     const D3 v(r.uniform(-1.5, 1.5), r.uniform(-1.5, 1.5), r.uniform(-4, -2));
-    const D3 n = r.direction() * r.uniform(0.5, 2.0);
-    m.probe(v, saturated ? D3(unit(n)) : n, "random " + std::to_string(j),
-            !saturated && j % 2 == 1);
+    const D3 n = saturated ? tilt(D3(0, 0.2, 1), r.direction(), r.uniform(0, 0.6))
+                           : r.direction() * r.uniform(0.5, 2.0);
+    m.probe(v, n, "random " + std::to_string(j), !saturated && j % 2 == 1);
   }
   return m.c();
 }
@@ -1135,8 +1149,14 @@ Case eyePlane(std::uint64_t seed) {
   m.material().diffuse = kDiffuse;
   m.material().specular = kSpecular;
   m.material().shininess = 10.0f;
-  const double zs[] = {0.0, -0.0, std::ldexp(1.0, -20), -std::ldexp(1.0, -20), std::ldexp(1.0, -60),
-                       -std::ldexp(1.0, -60), 1e-3, -1e-3};
+  const double zs[] = {0.0,
+                       -0.0,
+                       std::ldexp(1.0, -20),
+                       -std::ldexp(1.0, -20),
+                       std::ldexp(1.0, -60),
+                       -std::ldexp(1.0, -60),
+                       1e-3,
+                       -1e-3};
   const D3 p(0.5, 1.0, -1.0);
   int i = 0;
   for (double z : zs) {
@@ -1152,34 +1172,39 @@ Case eyePlane(std::uint64_t seed) {
 }
 
 Case undefinedCase(std::uint64_t seed, int variant) {
-  const char* names[] = {"vertex-at-eye",      "eye-vertex-underflow", "light-at-vertex",
-                         "attenuation-zero",   "half-vector-exactly-opposite", "nan-normal",
-                         "inf-light-position", "nan-shininess", "nan-spot-cutoff",
-                         "spot-direction-zero", "light-direction-zero"};
-  const char* whats[] = {
-      "local viewer, V = (0, 0, 0): VE = -normalize(0)",
-      "local viewer, |V| = 2^-64 … 2^-75: |V|² underflows float",
-      "a positional light exactly at the vertex: VP = normalize(0)",
-      "attenuation (0, 0, 0): att = 1/0",
-      "directional light (0, 0, -1), infinite viewer: h = normalize(0)",
-      "a NaN normal component",
-      "a light position with an infinite coordinate",
-      "shininess NaN (no range check can reject it)",
-      "spot cutoff NaN (no range check can reject it)",
-      "a spot direction of (0, 0, 0), cutoff 45",
-      "a directional light towards (0, 0, 0): position (0, 0, 0, 0)"};
-  const char* whys[] = {
-      "VE = -V/|V| with V = 0 (§2.14.1)",
-      "",
-      "VP = (P - V)/|P - V| with P = V (§2.14.1)",
-      "1/(k0 + k1 d + k2 d²) with k = 0 (eq. 2.4)",
-      "h = normalize(VP + (0, 0, 1)) with VP = (0, 0, -1) (§2.14.1)",
-      "NaN input: unspecified, must not terminate GL (§2.1.1)",
-      "infinite input: unspecified, must not terminate GL (§2.1.1)",
-      "NaN input: unspecified, must not terminate GL (§2.1.1)",
-      "NaN input: unspecified, must not terminate GL (§2.1.1)",
-      "ŝ = normalize(0) (§2.14.1): no direction, no cone",
-      "VP = normalize(0) for w = 0 (§2.14.1): no direction"};
+  const char* names[] = {"vertex-at-eye",
+                         "eye-vertex-underflow",
+                         "light-at-vertex",
+                         "attenuation-zero",
+                         "half-vector-exactly-opposite",
+                         "nan-normal",
+                         "inf-light-position",
+                         "nan-shininess",
+                         "nan-spot-cutoff",
+                         "spot-direction-zero",
+                         "light-direction-zero"};
+  const char* whats[] = {"local viewer, V = (0, 0, 0): VE = -normalize(0)",
+                         "local viewer, |V| = 2^-64 … 2^-75: |V|² underflows float",
+                         "a positional light exactly at the vertex: VP = normalize(0)",
+                         "attenuation (0, 0, 0): att = 1/0",
+                         "directional light (0, 0, -1), infinite viewer: h = normalize(0)",
+                         "a NaN normal component",
+                         "a light position with an infinite coordinate",
+                         "shininess NaN (no range check can reject it)",
+                         "spot cutoff NaN (no range check can reject it)",
+                         "a spot direction of (0, 0, 0), cutoff 45",
+                         "a directional light towards (0, 0, 0): position (0, 0, 0, 0)"};
+  const char* whys[] = {"VE = -V/|V| with V = 0 (§2.14.1)",
+                        "",
+                        "VP = (P - V)/|P - V| with P = V (§2.14.1)",
+                        "1/(k0 + k1 d + k2 d²) with k = 0 (eq. 2.4)",
+                        "h = normalize(VP + (0, 0, 1)) with VP = (0, 0, -1) (§2.14.1)",
+                        "NaN input: unspecified, must not terminate GL (§2.1.1)",
+                        "infinite input: unspecified, must not terminate GL (§2.1.1)",
+                        "NaN input: unspecified, must not terminate GL (§2.1.1)",
+                        "NaN input: unspecified, must not terminate GL (§2.1.1)",
+                        "ŝ = normalize(0) (§2.14.1): no direction, no cone",
+                        "VP = normalize(0) for w = 0 (§2.14.1): no direction"};
   Maker m(seed, names[variant], Family::Extreme, whats[variant],
           variant == 1 ? "VE is well defined, but the specification sets no smallest magnitude "
                          "(§2.1.1): a GL that flushes |V|² < 2^-126 to 0 may return anything"
@@ -1272,7 +1297,8 @@ Case refused(std::uint64_t seed, int variant) {
        "glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS"},
       {"refused-spot-exponent-above-128", "spot exponent 128.00002",
        "glLightf(GL_LIGHT0, GL_SPOT_EXPONENT"},
-      {"refused-spot-exponent-negative", "spot exponent -1", "glLightf(GL_LIGHT0, GL_SPOT_EXPONENT"},
+      {"refused-spot-exponent-negative", "spot exponent -1",
+       "glLightf(GL_LIGHT0, GL_SPOT_EXPONENT"},
       {"refused-spot-cutoff-above-90", "spot cutoff 90.00001 (the float after 90)",
        "glLightf(GL_LIGHT0, GL_SPOT_CUTOFF"},
       {"refused-spot-cutoff-below-180", "spot cutoff 179.99998 (the float before 180)",
@@ -1304,15 +1330,33 @@ Case refused(std::uint64_t seed, int variant) {
     scene::Light& l = s.lights[0];
     scene::Material& mat = s.objects[0].front;
     switch (variant) {
-      case 0: mat.shininess = after128; break;
-      case 1: mat.shininess = tinyNegative; break;
-      case 2: l.spotExponent = after128; break;
-      case 3: l.spotExponent = -1.0f; break;
-      case 4: l.spotCutoff = std::nextafter(90.0f, 100.0f); break;
-      case 5: l.spotCutoff = std::nextafter(180.0f, 0.0f); break;
-      case 6: l.spotCutoff = std::nextafter(180.0f, 200.0f); break;
-      case 7: l.spotCutoff = tinyNegative; break;
-      default: l.attenuation.y = tinyNegative; break;
+      case 0:
+        mat.shininess = after128;
+        break;
+      case 1:
+        mat.shininess = tinyNegative;
+        break;
+      case 2:
+        l.spotExponent = after128;
+        break;
+      case 3:
+        l.spotExponent = -1.0f;
+        break;
+      case 4:
+        l.spotCutoff = std::nextafter(90.0f, 100.0f);
+        break;
+      case 5:
+        l.spotCutoff = std::nextafter(180.0f, 0.0f);
+        break;
+      case 6:
+        l.spotCutoff = std::nextafter(180.0f, 200.0f);
+        break;
+      case 7:
+        l.spotCutoff = tinyNegative;
+        break;
+      default:
+        l.attenuation.y = tinyNegative;
+        break;
     }
   });
   m.c().feedbackLevel = false;
@@ -1320,8 +1364,7 @@ Case refused(std::uint64_t seed, int variant) {
 }
 
 Case acceptedLimits(std::uint64_t seed, bool negativeZero) {
-  Maker m(seed, negativeZero ? "accepted-negative-zero" : "accepted-range-limits",
-          Family::Extreme,
+  Maker m(seed, negativeZero ? "accepted-negative-zero" : "accepted-range-limits", Family::Extreme,
           negativeZero ? "shininess, spot exponent and cutoff -0.0: in range, must be accepted"
                        : "shininess 128, spot exponent 128, cutoff 90, attenuation (0, 0, 1): "
                          "the range limits, must be accepted",
@@ -1385,7 +1428,8 @@ Case directionalKeepsAttenuation(std::uint64_t seed) {
   prelude.lights[0].position = glm::vec4(1.0f, 1.0f, 1.0f, 1.0f);
   m.c().prelude = prelude;
   for (int j = 0; j < 8; ++j)
-    m.probe(D3(0, 0, -3), withDot(l, D3(0, 1, 0), 0.9 - 0.2 * j), "n·L = " + std::to_string(0.9 - 0.2 * j));
+    m.probe(D3(0, 0, -3), withDot(l, D3(0, 1, 0), 0.9 - 0.2 * j),
+            "n·L = " + std::to_string(0.9 - 0.2 * j));
   return m.c();
 }
 
@@ -1419,7 +1463,8 @@ Case noLights(std::uint64_t seed) {
   m.material().ambient = glm::vec4(0.4f, 0.7f, 0.1f, 1.0f);
   m.material().emission = glm::vec4(0.1f, 0.5f, -0.5f, 1.0f);
   m.material().diffuse = glm::vec4(0.0f, 0.0f, 0.0f, 1.5f);
-  for (int j = 0; j < 3; ++j) m.probe(D3(0.3 * j, 0, -3), D3(0, 0, 1), "vertex " + std::to_string(j));
+  for (int j = 0; j < 3; ++j)
+    m.probe(D3(0.3 * j, 0, -3), D3(0, 0, 1), "vertex " + std::to_string(j));
   return m.c();
 }
 

@@ -36,7 +36,8 @@ struct Probe {
 // refused call leaves the state as it was (§2.5).
 struct Refusal {
   scene::Scene invalid;
-  std::string call;  // e.g. "glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS"
+  std::string call;   // e.g. "glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS"
+  std::string value;  // what is refused, e.g. "shininess 128.00002 (the float after 128)"
 };
 
 struct Case {

@@ -12,9 +12,9 @@
 namespace lightlab::app::stability {
 namespace {
 
+using reference::DoubleArithmetic;
 using reference::FloatArithmetic;
 using reference::GlSpecification;
-using reference::DoubleArithmetic;
 using reference::Lighting;
 using reference::LightingSetup;
 using reference::LitColor;
@@ -63,12 +63,12 @@ void fill(std::array<QB<M>, 4> b, RgbaL& bound, bool* unstable, bool* unbounded,
 
 // One level's expectation at eye position `eye` (in each model's type, computed by `eyeOf`).
 template <class EyeOf, class Quantity>
-Expectation expect(const Models& m, EyeOf eyeOf, const glm::vec3& normal, bool normalize,
-                   bool back, Quantity quantity) {
+Expectation expect(const Models& m, EyeOf eyeOf, const glm::vec3& normal, bool normalize, bool back,
+                   Quantity quantity) {
   Expectation e;
-  const auto truth = quantity(m.truth.shade(
-      eyeOf.template operator()<Quad>(),
-      reference::glNormal(widen3<Quad>(normal), normalize), back));
+  const auto truth =
+      quantity(m.truth.shade(eyeOf.template operator()<Quad>(),
+                             reference::glNormal(widen3<Quad>(normal), normalize), back));
   for (int c = 0; c < 4; ++c) {
     e.truth[c] = static_cast<long double>(truth[c]);
     e.defined[c] = reference::isFinite(truth[c]);
@@ -119,10 +119,11 @@ CaseEvaluation evaluateCase(const Case& c) {
     const LightingSetup<float> f = reference::makeSetup<float>(c.scene, prepared, 0);
     const LightingSetup<double> d = reference::widenSetup<double>(f);
     const LightingSetup<Quad> q = reference::widenSetup<Quad>(f);
-    const Models m{Lighting<Quad>(q),
-                   Lighting<QB<GlSpecification>>(reference::quadBoundSetup<GlSpecification>(q, q)),
-                   Lighting<QB<FloatArithmetic>>(reference::quadBoundSetup<FloatArithmetic>(q, f)),
-                   Lighting<QB<DoubleArithmetic>>(reference::quadBoundSetup<DoubleArithmetic>(q, d))};
+    const Models m{
+        Lighting<Quad>(q),
+        Lighting<QB<GlSpecification>>(reference::quadBoundSetup<GlSpecification>(q, q)),
+        Lighting<QB<FloatArithmetic>>(reference::quadBoundSetup<FloatArithmetic>(q, f)),
+        Lighting<QB<DoubleArithmetic>>(reference::quadBoundSetup<DoubleArithmetic>(q, d))};
     const Lighting<float> single(f);
     const Lighting<double> twice(d);
     const bool normalize = c.scene.render.normalize == scene::NormalMode::Normalize;
@@ -142,10 +143,10 @@ CaseEvaluation evaluateCase(const Case& c) {
       const auto sf = probeQuantity(
           single.shade(glm::vec4(eye, 1.0f), reference::glNormal(p.normal, normalize), p.back),
           separate);
-      const auto sd = probeQuantity(twice.shade(glm::dvec4(glm::dvec3(eye), 1.0),
-                                                reference::glNormal(glm::dvec3(p.normal), normalize),
-                                                p.back),
-                                    separate);
+      const auto sd =
+          probeQuantity(twice.shade(glm::dvec4(glm::dvec3(eye), 1.0),
+                                    reference::glNormal(glm::dvec3(p.normal), normalize), p.back),
+                        separate);
       for (int k = 0; k < 4; ++k) {
         pe.referenceFloat[k] = sf[k];
         pe.referenceDouble[k] = sd[k];

@@ -17,9 +17,9 @@ using RgbaL = std::array<long double, 4>;
 
 // What one level should read back at one probe.
 struct Expectation {
-  RgbaL truth{};           // exact to ~1e-34, rounded to long double
+  RgbaL truth{};                  // exact to ~1e-34, rounded to long double
   std::array<bool, 4> defined{};  // the truth is a finite number
-  RgbaL glBound{};         // the specification's allowance (GlSpecification)
+  RgbaL glBound{};                // the specification's allowance (GlSpecification)
   RgbaL floatBound{};      // float's rounding (FloatArithmetic), for the reference's float path
   RgbaL doubleBound{};     // double's (DoubleArithmetic)
   bool unstable = false;   // a discontinuity within the GL allowance
@@ -34,7 +34,7 @@ struct ProbeEvaluation {
   // Probe: the eye-space point (the float eye position GL is given), the probe's face; the
   // colour sum c_pri + c_sec with separate specular.
   Expectation probe;
-  glm::vec3 eyePosition{0.0f};  // what the probe level passes to GL
+  glm::vec3 eyePosition{0.0f};               // what the probe level passes to GL
   Rgba referenceFloat{}, referenceDouble{};  // at the probe level
   double condition = 0.0;  // κ: the float bound in units of u = 2^-24 (largest channel)
 };

@@ -101,7 +101,8 @@ OneRaster rasterOne(gl::Backend& backend, const scene::Scene& scene, const Case&
   auto mesh = std::make_shared<scene::Mesh>();
   mesh->positions = {a, b, eye};
   mesh->normals = {p.normal, p.normal, p.normal};
-  mesh->indices = p.back ? std::vector<std::uint32_t>{1, 0, 2} : std::vector<std::uint32_t>{0, 1, 2};
+  mesh->indices =
+      p.back ? std::vector<std::uint32_t>{1, 0, 2} : std::vector<std::uint32_t>{0, 1, 2};
   const glm::vec3 centre = eye + glm::vec3(0.25f * side, 0.25f * side, 0.0f);
   glm::mat4 projection(1.0f);
   for (int k = 0; k < 3; ++k) {

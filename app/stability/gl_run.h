@@ -12,8 +12,8 @@
 // a fresh context as a standalone C program.
 #pragma once
 
-#include "gl/backend.h"
 #include "cases.h"
+#include "gl/backend.h"
 
 #include <nlohmann/json.hpp>
 

@@ -62,11 +62,20 @@ std::string html(const std::string& s) {
   std::string o;
   for (char ch : s) {
     switch (ch) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += ch;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += ch;
     }
   }
   return o;
@@ -227,8 +236,8 @@ nlohmann::json reportJson(const ReportInput& in) {
     k["probes"] = probes;
     for (const ReproductionFiles& f : in.reproductions) {
       if (f.caseName != c.name) continue;
-      k["reproduction"] = {{"dir", f.dir},       {"scene", f.scene},       {"program", f.program},
-                           {"readme", f.readme}, {"driver", f.driver},     {"verified", f.verified}};
+      k["reproduction"] = {{"dir", f.dir},       {"scene", f.scene},   {"program", f.program},
+                           {"readme", f.readme}, {"driver", f.driver}, {"verified", f.verified}};
     }
     bool listed = false;
     for (const ExpectedDeviation& e : in.expected) listed = listed || e.caseName == c.name;
@@ -256,8 +265,8 @@ std::string reportHtml(const ReportInput& in) {
        "<b>ok</b> within the allowance, <b>deviation</b> GL outside it, <b>undefined</b> the "
        "specification leaves the result undefined, <b>refused</b> GL_INVALID_VALUE as "
        "required.</p>\n";
-  o << "<p>Seed " << in.seed << ", " << in.results.size() << " cases, "
-    << formatNumber(in.seconds) << " s. Known deviations: " << html(in.expectedFile) << ".</p>\n";
+  o << "<p>Seed " << in.seed << ", " << in.results.size() << " cases, " << formatNumber(in.seconds)
+    << " s. Known deviations: " << html(in.expectedFile) << ".</p>\n";
   o << "<pre>" << html(in.provenance.dump(2)) << "</pre>\n";
   o << "<table><tr><th>family</th><th>case</th><th>condition κ</th><th>GL bound</th>"
        "<th>llvmpipe feedback</th><th>llvmpipe probe</th><th>llvmpipe triangle</th>"
@@ -282,8 +291,9 @@ std::string reportHtml(const ReportInput& in) {
     for (const ReproductionFiles& f : in.reproductions) {
       if (f.caseName != r.c->name) continue;
       o << "<p>Reproduction (" << html(f.driver) << "): <a href=\"" << html(f.dir + "/" + f.scene)
-        << "\">scene</a>, <a href=\"" << html(f.dir + "/" + f.program) << "\">C program</a>, <a href=\""
-        << html(f.dir + "/" + f.readme) << "\">README</a>. " << html(f.verified) << "</p>";
+        << "\">scene</a>, <a href=\"" << html(f.dir + "/" + f.program)
+        << "\">C program</a>, <a href=\"" << html(f.dir + "/" + f.readme) << "\">README</a>. "
+        << html(f.verified) << "</p>";
     }
   }
   if (!any) o << "<p>None.</p>\n";
@@ -291,10 +301,10 @@ std::string reportHtml(const ReportInput& in) {
   o << "<h2>Cases</h2>\n";
   for (const CaseResult& r : in.results) {
     const Case& c = *r.c;
-    o << "<details id=\"" << html(c.name) << "\"" << (r.verdict == Verdict::Deviation ? " open" : "")
-      << "><summary><b>" << html(c.name) << "</b> — " << verdictName(r.verdict) << ": "
-      << html(r.why) << "</summary>\n<p>" << html(c.what) << "<br>Specification: "
-      << html(c.spec) << "</p>\n";
+    o << "<details id=\"" << html(c.name) << "\""
+      << (r.verdict == Verdict::Deviation ? " open" : "") << "><summary><b>" << html(c.name)
+      << "</b> — " << verdictName(r.verdict) << ": " << html(r.why) << "</summary>\n<p>"
+      << html(c.what) << "<br>Specification: " << html(c.spec) << "</p>\n";
     for (const std::string& n : r.notes) o << "<p>" << html(n) << "</p>\n";
     for (const std::string& b : r.boundViolations)
       o << "<p><b>bound violated:</b> " << html(b) << "</p>\n";
@@ -325,13 +335,14 @@ std::string reportHtml(const ReportInput& in) {
         return rgbaText(x);
       };
       RgbaL bound = pe.probe.glBound;
-      o << "<tr><td>" << i << " " << html(c.probes[i].label) << (pe.probe.unstable ? " (unstable)" : "")
-        << "</td><td class=n>" << formatNumber(pe.condition) << "</td><td class=n>"
-        << rgbaText(pe.probe.truth) << "</td><td class=n>" << formatNumber(double(bound[0])) << " "
+      o << "<tr><td>" << i << " " << html(c.probes[i].label)
+        << (pe.probe.unstable ? " (unstable)" : "") << "</td><td class=n>"
+        << formatNumber(pe.condition) << "</td><td class=n>" << rgbaText(pe.probe.truth)
+        << "</td><td class=n>" << formatNumber(double(bound[0])) << " "
         << formatNumber(double(bound[1])) << " " << formatNumber(double(bound[2])) << "</td>";
-      for (const auto& [run, level] : {std::pair{&r.llvmpipe, 0}, std::pair{&r.llvmpipe, 1},
-                                       std::pair{&r.llvmpipe, 2}, std::pair{&r.softpipe, 1},
-                                       std::pair{&r.softpipe, 2}})
+      for (const auto& [run, level] :
+           {std::pair{&r.llvmpipe, 0}, std::pair{&r.llvmpipe, 1}, std::pair{&r.llvmpipe, 2},
+            std::pair{&r.softpipe, 1}, std::pair{&r.softpipe, 2}})
         o << "<td class=n>" << gl(*run, level) << "</td>";
       o << "</tr>\n";
     }
@@ -363,8 +374,9 @@ std::string sceneToml(const Case& c, std::size_t probe, const std::string& comme
     o << "[[lights]]\nposition = " << tomlVec(l.position) << "\nspace = \"eye\"\n"
       << "ambient = " << tomlVec(l.ambient) << "\ndiffuse = " << tomlVec(l.diffuse)
       << "\nspecular = " << tomlVec(l.specular) << "\nspot_direction = " << tomlVec(l.spotDirection)
-      << "\nspot_exponent = " << tomlFloat(l.spotExponent) << "\nspot_cutoff = "
-      << tomlFloat(l.spotCutoff) << "\nattenuation = " << tomlVec(l.attenuation) << "\n\n";
+      << "\nspot_exponent = " << tomlFloat(l.spotExponent)
+      << "\nspot_cutoff = " << tomlFloat(l.spotCutoff)
+      << "\nattenuation = " << tomlVec(l.attenuation) << "\n\n";
   }
   const scene::Object& obj = s.objects.at(0);
   const Probe& p = c.probes.at(probe);

@@ -42,13 +42,11 @@ const char* rendererName(Renderer r) {
   return "?";
 }
 
-bool isGl(Renderer r) {
-  return r != Renderer::ReferenceFloat && r != Renderer::ReferenceDouble;
-}
+bool isGl(Renderer r) { return r != Renderer::ReferenceFloat && r != Renderer::ReferenceDouble; }
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNotANumber = std::numeric_limits<double>::quiet_NaN();
 using reference::GlSpecification;
 
 struct Judge {
@@ -61,13 +59,14 @@ struct Judge {
     RendererSummary& s = r.renderers[std::size_t(who)];
     s.run = true;
     if (!e.defined[channel]) {
-      if (gl) add(who, probe, channel, value, kNaN, kNaN, kNaN, Verdict::Undefined);
+      if (gl)
+        add(who, probe, channel, value, kNotANumber, kNotANumber, kNotANumber, Verdict::Undefined);
       return;
     }
     const long double truth = e.truth[channel];
     const long double error = std::fabs(static_cast<long double>(value) - truth);
     ++s.values;
-    const double err = std::isnan(value) ? kNaN : double(error);
+    const double err = std::isnan(value) ? kNotANumber : double(error);
     if (std::isnan(err) || err > s.maxError || std::isnan(s.maxError)) s.maxError = err;
     // Where the allowance is unbounded (an intermediate may leave the range the specification
     // requires) its clamped value says nothing: GL is "ok" only if it got the value right to one
@@ -116,7 +115,7 @@ struct Judge {
       const Expectation& e = feedback ? pe.feedback : pe.probe;
       if (!values[i].present) {
         ++s.missing;
-        add(who, i, -1, kNaN, kNaN, kNaN, kNaN,
+        add(who, i, -1, kNotANumber, kNotANumber, kNotANumber, kNotANumber,
             c.undefinedWhy.empty() ? Verdict::Deviation : Verdict::Undefined);
         continue;
       }
@@ -188,7 +187,7 @@ CaseResult judge(const Case& c, CaseEvaluation evaluation, std::optional<GlCaseR
       const bool invalidValue = run->refusalError.find("GL_INVALID_VALUE") != std::string::npos;
       const bool thatCall = run->refusalError.find(c.refusal->call) != std::string::npos;
       if (run->refusalError.empty())
-        deviations.push_back(std::string(name) + " accepted " + c.what.substr(15) +
+        deviations.push_back(std::string(name) + " accepted " + c.refusal->value +
                              " (GL_INVALID_VALUE required)");
       else if (!invalidValue || !thatCall)
         deviations.push_back(std::string(name) + " refused with " + run->refusalError +
@@ -206,7 +205,8 @@ CaseResult judge(const Case& c, CaseEvaluation evaluation, std::optional<GlCaseR
     return (a.verdict == Verdict::Deviation) > (b.verdict == Verdict::Deviation);
   });
   std::size_t deviationValues = 0, undefinedValues = 0;
-  for (const Finding& f : r.findings) (f.verdict == Verdict::Deviation ? deviationValues : undefinedValues)++;
+  for (const Finding& f : r.findings)
+    (f.verdict == Verdict::Deviation ? deviationValues : undefinedValues)++;
   if (r.unstableProbes > 0)
     r.notes.push_back(std::to_string(r.unstableProbes) +
                       " probe(s) unstable: a discontinuity (n·L = 0, the cone, the clamp) lies "

@@ -44,6 +44,8 @@ void pair(benchmark::State& state, const scene::Scene& scene, int size, bool fas
   GlFrame gl(scene, prepared);
   reference::RenderOptions options;
   options.path = fast ? reference::RenderPath::Fast : reference::RenderPath::Scalar;
+  // What `compare` needs and GL gives: the image, and the coverage (the object buffer).
+  options.buffers = reference::RenderBuffers::imageAndCoverage();
   reference::RenderOutput<float> out;
   gl.draw();  // llvmpipe compiles its shaders on the first frame: not timed
   reference::renderInto<float>(scene, prepared, options, out);

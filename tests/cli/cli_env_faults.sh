@@ -31,25 +31,32 @@ expect_err 'OSMesaCreateContext'
 expect 3 with_fault no-context "$LIGHTLAB" gallery --out gallery --size 16x16
 expect_err 'OSMesaCreateContext'
 expect_no_file gallery/index.html
-expect 3 with_fault no-context "$LIGHTLAB" info
-grep -q 'osmesa / llvmpipe: unavailable: OSMesaCreateContext' <<<"$out" || fail "info: $out"
+# info: OSMesa gone, EGL still there: 0, and it says which is missing; both gone: 3.
+no_egl=(env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json __EGL_VENDOR_LIBRARY_DIRS=/nonexistent)
+expect 0 with_fault no-context "$LIGHTLAB" info
+grep -q "osmesa / llvmpipe: unavailable: OSMesaCreateContext" <<<"$out" || fail "info: $out"
+expect 3 with_fault no-context "${no_egl[@]}" "$LIGHTLAB" info
+grep -q "osmesa / softpipe: unavailable: OSMesaCreateContext" <<<"$out" || fail "info: $out"
+grep -q "egl / llvmpipe: unavailable: .*EGL" <<<"$out" || fail "info: $out"
 
 # Mesa 22.3 crashes in OSMesaCreateContextAttribs when GALLIUM_DRIVER names no driver
 # (measured: a NULL screen dereferenced). lightlab sets GALLIUM_DRIVER itself from --driver,
 # so a stray value in the environment must never reach Mesa.
 expect 0 env GALLIUM_DRIVER=nonexistent "$LIGHTLAB" render "$lit" -o stray.png
+expect 0 env GALLIUM_DRIVER=nonexistent "$LIGHTLAB" render "$lit" -o stray-egl.png --backend egl
 expect 0 env GALLIUM_DRIVER=nonexistent "$LIGHTLAB" info
 
 # No EGL display: GLVND finds no vendor library.
-expect 3 env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json __EGL_VENDOR_LIBRARY_DIRS=/nonexistent \
-  "$LIGHTLAB" render "$lit" -o egl.png --backend egl
+expect 3 "${no_egl[@]}" "$LIGHTLAB" render "$lit" -o egl.png --backend egl
 expect_err 'EGL' "no EGL display"
 expect_no_file egl.png
 
 # No window display: only once `lightlab window` exists.
 if "$LIGHTLAB" --help 2>/dev/null | grep -qE "^ +window( |$)"; then
   expect 3 env -u DISPLAY -u WAYLAND_DISPLAY "$LIGHTLAB" window "$lit"
-  expect_err '[Dd]isplay' "window without a display"
+  expect_err "DISPLAY" "window without a display"
+  expect 3 env -u WAYLAND_DISPLAY DISPLAY=:987 "$LIGHTLAB" window "$lit"  # no server there
+  expect_err "[Dd]isplay" "window with a display that does not answer"
 else
   echo "window: not built yet, case left out"
 fi

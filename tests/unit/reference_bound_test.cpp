@@ -25,6 +25,8 @@
 #include <cstdint>
 #include <iostream>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace lightlab::reference {
@@ -78,7 +80,8 @@ LightEye<float> randomLight(Random& r) {
     l.spotCutoff = r.uniform(1.0f, 90.0f);
     l.spotExponent = r.chance(0.2) ? 0.0f : r.uniform(0.0f, 128.0f);
     const glm::vec3 target(r.uniform(-5, 5), r.uniform(-5, 5), r.uniform(-15, -1));
-    const glm::vec3 from = positional ? glm::vec3(l.position) / l.position.w : -glm::vec3(l.position);
+    const glm::vec3 from =
+        positional ? glm::vec3(l.position) / l.position.w : -glm::vec3(l.position);
     glm::vec3 d = positional ? target - from : from;
     d = glm::normalize(d) + 0.3f * r.unit();
     l.spotDirection = d * r.uniform(0.5f, 2.0f);
@@ -136,6 +139,8 @@ LD median(std::vector<LD> v) {
 
 struct Trials {
   std::size_t values = 0, nonzero = 0, unstable = 0;
+  std::size_t violations = 0;  // channels whose error exceeds its bound
+  std::string firstViolation;
   LD maxFloatRatio = 0, maxDoubleRatio = 0, maxFloatError = 0;
   std::vector<LD> floatRatios, doubleRatios, glOverFloat, oursOverBounded;
 };
@@ -177,9 +182,16 @@ Trials runTrials() {
         const LD truthValue = static_cast<LD>(ct[c]);
         const LD ef = std::fabs(static_cast<LD>(cf[c]) - truthValue);
         const LD ed = static_cast<LD>(quadAbs(Quad(cd[c]) - ct[c]));
-        ASSERT_LE(ef, bf[c].error) << "float: setup " << s << " point " << k << " channel " << c
-                                   << ": |" << cf[c] << " - " << double(truthValue) << "|";
-        ASSERT_LE(ed, bd[c].error) << "double: setup " << s << " point " << k << " channel " << c;
+        if (!(ef <= bf[c].error) || !(ed <= bd[c].error)) {
+          if (t.violations++ == 0) {
+            std::ostringstream m;
+            m << "setup " << s << " point " << k << " channel " << c << ": float |" << cf[c]
+              << " - " << double(truthValue) << "| = " << double(ef) << " (bound "
+              << double(bf[c].error) << "), double error " << double(ed) << " (bound "
+              << double(bd[c].error) << ")";
+            t.firstViolation = m.str();
+          }
+        }
         t.unstable += bf[c].unstable ? 1 : 0;
         t.maxFloatError = std::max(t.maxFloatError, ef);
         if (bf[c].error > 0) {
@@ -190,8 +202,10 @@ Trials runTrials() {
             t.doubleRatios.push_back(ed / bd[c].error);
             t.maxDoubleRatio = std::max(t.maxDoubleRatio, ed / bd[c].error);
           }
-          if (!bf[c].unstable && !bg[c].unstable) t.glOverFloat.push_back(bg[c].error / bf[c].error);
-          if (bb[c].error > 0 && !bb[c].unstable) t.oursOverBounded.push_back(bf[c].error / bb[c].error);
+          if (!bf[c].unstable && !bg[c].unstable)
+            t.glOverFloat.push_back(bg[c].error / bf[c].error);
+          if (bb[c].error > 0 && !bb[c].unstable)
+            t.oursOverBounded.push_back(bf[c].error / bb[c].error);
         }
         // GL's allowance is never tighter than float's rounding (10⁻⁵ > 2^-24 in every rule).
         EXPECT_GE(bg[c].error, bf[c].error * (1 - 1e-9L)) << "setup " << s << " channel " << c;
@@ -218,6 +232,7 @@ TEST(ReferenceBound, FloatAndDoubleErrorsNeverExceedTheirBoundsAgainstQuad) {
             << "[ reference_bound ] double: error/bound median " << double(doubleMedian) << ", max "
             << double(t.maxDoubleRatio) << "\n";
   EXPECT_EQ(t.values, std::size_t(kSetups) * kPointsPerSetup * 8);
+  EXPECT_EQ(t.violations, 0u) << t.firstViolation;
   EXPECT_LE(t.maxFloatRatio, 1.0L);
   EXPECT_LE(t.maxDoubleRatio, 1.0L);
   // Not vacuous. The bound adds worst cases (every rounding at u, with aligned signs), so the
@@ -273,8 +288,8 @@ LightingSetup<float> specularSetup(const glm::vec3& l, float shininess) {
 }
 
 template <class M>
-LitColor<QuadBound<M>> boundAt(const LightingSetup<float>& f, const glm::vec3& p, const glm::vec3& n,
-                               bool normalize = false) {
+LitColor<QuadBound<M>> boundAt(const LightingSetup<float>& f, const glm::vec3& p,
+                               const glm::vec3& n, bool normalize = false) {
   const LightingSetup<Quad> q = widenSetup<Quad>(f);
   const Lighting<QuadBound<M>> l(quadBoundSetup<M>(q, f));
   using B = QuadBound<M>;

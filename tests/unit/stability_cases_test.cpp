@@ -157,7 +157,8 @@ TEST(StabilityVerdicts, RefusedOnlyWithGlInvalidValueAndTheStateKept) {
   changed.stateKept = false;
   EXPECT_EQ(judge(c, e, changed, std::nullopt).verdict, Verdict::Deviation);
   GlCaseRun wrongError = run;
-  wrongError.refusalError = "glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 128.00002): GL_INVALID_ENUM";
+  wrongError.refusalError =
+      "glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 128.00002): GL_INVALID_ENUM";
   EXPECT_EQ(judge(c, e, wrongError, std::nullopt).verdict, Verdict::Deviation);
 }
 
@@ -211,7 +212,8 @@ TEST(StabilityOnGl, KnownVerdicts) {
   namespace fs = std::filesystem;
   const fs::path binary = fs::path(LIGHTLAB_BINARY_DIR) / "app" / "lightlab";
   if (!fs::exists(binary)) GTEST_SKIP() << binary << " is not built";
-  const fs::path out = fs::temp_directory_path() / ("lightlab-stability-test-" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("lightlab-stability-test-" + std::to_string(::getpid()));
   const std::string cmd = "'" + binary.string() +
                           "' stability --no-expected --no-verify --report '" + out.string() +
                           "' --filter shininess-0-attenuated --filter refused-shininess-above-128 "

@@ -67,7 +67,8 @@ struct Input {
   std::vector<Key> keys;
   std::vector<unsigned> chars;
   double scroll = 0;
-  int events = 0;  // anything at all: redraw
+  int events = 0;     // anything at all: redraw the UI
+  int refreshes = 0;  // the window system lost the window's contents: draw them again
 };
 
 Input& inputOf(GLFWwindow* w) { return *static_cast<Input*>(glfwGetWindowUserPointer(w)); }
@@ -88,7 +89,10 @@ void installCallbacks(GLFWwindow* window) {
   });
   glfwSetCursorPosCallback(window, [](GLFWwindow* w, double, double) { ++inputOf(w).events; });
   glfwSetMouseButtonCallback(window, [](GLFWwindow* w, int, int, int) { ++inputOf(w).events; });
-  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { ++inputOf(w).events; });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) {
+    ++inputOf(w).events;
+    ++inputOf(w).refreshes;
+  });
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { ++inputOf(w).events; });
   glfwSetWindowIconifyCallback(window, [](GLFWwindow* w, int) { ++inputOf(w).events; });
 }
@@ -454,7 +458,8 @@ class SceneOnlySession : public Session {
       else if (in.events == 0 && shownRevision == editor_.revision())
         glfwWaitEventsTimeout(0.5);
       const auto start = Clock::now();
-      in.events = 0;
+      const bool refresh = in.refreshes > 0;
+      in.events = in.refreshes = 0;
       handleKeys(in, false);
       // Mouse: orbit by drag, zoom by wheel (no widgets here).
       double x = 0, y = 0;
@@ -474,7 +479,7 @@ class SceneOnlySession : public Session {
       glfwGetFramebufferSize(window_, &width, &height);
       if (width == 0 || height == 0) continue;  // iconified
       const bool last = scripted() && frame + 1 == options_.frames;
-      const bool redraw = scripted() || shownRevision != editor_.revision() || last;
+      const bool redraw = scripted() || shownRevision != editor_.revision() || refresh;
       if (!redraw && !screenshotRequested_) continue;
       if (preparedRevision != editor_.revision()) {
         prepared = scene::prepare(editor_.scene());
@@ -656,7 +661,7 @@ void UiSession::run() {
       glfwPollEvents();
     }
     if (in.events > 0) settle = 3;
-    in.events = 0;
+    in.events = in.refreshes = 0;
     const auto start = Clock::now();
     if (options_.exercise) exercise(frame);
     if (options_.onFrame) options_.onFrame(frame);
@@ -1198,6 +1203,9 @@ void UiSession::viewPanel(float x, float y, float w, float h) {
     ImGui::SameLine();
     ImGui::Text("0 ... %.3g (max over RGB; white: coverage differs)", scale);
   }
+  if (!result_.report.glErrors.empty())
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "GL error: %s",
+                       result_.report.glErrors.front().c_str());
   if (!status_.empty()) ImGui::TextDisabled("%s", status_.c_str());
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
