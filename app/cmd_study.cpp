@@ -1,11 +1,11 @@
 // lightlab study [SCENE…] --report DIR: error against run time.
 //
 // 1. Per scene, every renderer and variant — GL llvmpipe, GL softpipe (a child process: OSMesa
-//    reads GALLIUM_DRIVER once per process), the reference in float (specialized on the key,
-//    and generic), double and long double — with its error against the truth, the reference in
-//    long double (its own error is 0 by definition), and its run time: context creation and
-//    first frame apart, then the median of several frames. A table and a log–log chart of
-//    error against time, the Pareto front marked.
+//    reads GALLIUM_DRIVER once per process), the reference in float (specialized on the key, on
+//    the fast and the scalar path, and generic), double and long double — with its error against
+//    the truth, the reference in long double (its own error is 0 by definition), and its run time:
+//    context creation and first frame apart, then the median of several frames. A table and a
+//    log–log chart of error against time, the Pareto front marked.
 // 2. The shading study of the lecture's 7.3: flat, Gouraud and Phong on one sphere at 8 to 256
 //    slices against the exact sphere (ray-cast per pixel, lit in long double), in 8-bit
 //    levels, for the reference and for genuine GL (Phong by probe points): which method
@@ -527,6 +527,13 @@ SceneStudy studyScene(const scene::Scene& s, const std::string& arg, const std::
           };
           return reference::renderWith<float>(s, prepared, ro, shaders);
         });
+    reference::RenderOptions scalar = ro;
+    scalar.path = reference::RenderPath::Scalar;
+    addReference.template operator()<float>(
+        "reference float (specialized, scalar path)",
+        "render<float> on RenderPath::Scalar: one vertex and one pixel at a time (the fast "
+        "path's check; the same bits)",
+        [&] { return reference::render<float>(s, prepared, scalar); });
   } else {
     addReference.template operator()<float>(
         "reference float (models)", "renderScene<float>: the lecture's models (models.h)",
@@ -1227,7 +1234,7 @@ int runStudy(const StudyArgs& a) {
   // Steps: the truth, two GL drivers, one or two floats, double; the exact sphere, then two
   // renderers × three methods per tessellation.
   std::size_t steps = a.noShading ? 0 : 1 + a.slices.size() * 6;
-  for (const Input& in : inputs) steps += reference::usesModels(in.scene) ? 5 : 6;
+  for (const Input& in : inputs) steps += reference::usesModels(in.scene) ? 5 : 7;
   Progress progress("study", steps);
   std::vector<SceneStudy> studies;
   int exitCode = kExitOk;

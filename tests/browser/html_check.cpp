@@ -367,15 +367,17 @@ int check(const Options& options) {
       EventLog log;
       const std::string url = "file://" + percentEncodePath(file.string());
       const json navigated = browser.call("Page.navigate", {{"url", url}}, session);
-      if (navigated.contains("errorText"))
+      const bool navigationFailed = navigated.contains("errorText");
+      if (navigationFailed)
         log.problems.push_back("navigation failed: " + navigated["errorText"].get<std::string>());
+      // Every image and script of the page has loaded (or failed) when the load event fires.
       const auto deadline = start + std::chrono::seconds(options.timeoutSeconds);
-      while (!log.loaded && log.problems.empty()) {
+      while (!log.loaded && !navigationFailed) {
         auto e = browser.event(deadline);
         if (!e) break;
         if (e->value("sessionId", "") == session) log.take(*e);
       }
-      if (!log.loaded && log.problems.empty())
+      if (!log.loaded && !navigationFailed)
         log.problems.push_back("the load event did not fire within " +
                                std::to_string(options.timeoutSeconds) + " s");
       // Late errors (timers, images decoded after load) have half a second to show.

@@ -52,24 +52,36 @@ expect 2 "$LIGHTLAB" check huge.toml
 expect_err 'huge\.toml'
 expect_no_file x.png
 
-# Every bad scene: exit 2 from check and render, its "# expect:" message at its line:col, and
-# no output file from render.
-count=0
-for f in "$bad_dir"/*.toml; do
-  name=$(basename "$f")
+# Every bad scene, in one run of check (each start of lightlab costs about 0.5 s of CPU in the
+# dynamic loader): exit 2, each file's "# expect:" message at its line:col, none said ok.
+bad=("$bad_dir"/*.toml)
+[ ${#bad[@]} -ge 40 ] || fail "only ${#bad[@]} bad scenes found in $bad_dir"
+expect 2 "$LIGHTLAB" check "${bad[@]}"
+for f in "${bad[@]}"; do
   want=$(sed -n 's/^# expect: //p' "$f" | head -1)
-  expect 2 "$LIGHTLAB" check "$f"
   if [ -n "$want" ]; then
     grep -qF -- "$f:${want%%: *}: error: ${want#*: }" <<<"$err" ||
-      fail "$name: check says '$(head -1 <<<"$err")', expected '$f:$want'"
+      fail "$(basename "$f"): no message '$f:$want' from check"
+  else
+    grep -qF -- "$f:" <<<"$err" || fail "$(basename "$f"): check says nothing about it"
   fi
-  # A scene GL refuses but the reference renders (target = "reference") is not bad input for
-  # check; for `render` (GL) it is, and the message says why.
-  expect 2 "$LIGHTLAB" render "$f" -o "bad-$name.png"
-  expect_no_file "bad-$name.png"
-  count=$((count + 1))
+  ! grep -qF -- "$f: ok" <<<"$out" || fail "$(basename "$f"): check says ok"
 done
-[ "$count" -ge 40 ] || fail "only $count bad scenes found in $bad_dir"
+# render refuses them too (exit 2, no file): some of each kind, among them scenes that GL
+# refuses but the reference accepts (target = "reference"; check says ok to those).
+for name in syntax_duplicate_key unknown_key_shinyness camera_far_le_near triangles_over_limit \
+  wrong_length_colour grid_lists_disagree; do
+  expect 2 "$LIGHTLAB" render "$bad_dir/$name.toml" -o "bad-$name.png"
+  expect_err "$name\.toml:[0-9]+:[0-9]+: error: "
+  expect_no_file "bad-$name.png"
+done
+printf '[render]\ntarget = "reference"\n[[objects]]\n[objects.material]\nshininess = 810.0\n' \
+  >reference-only.toml  # the lecture's shininess 810: the reference renders it, GL may not
+expect 0 "$LIGHTLAB" check reference-only.toml
+expect 2 "$LIGHTLAB" render reference-only.toml -o reference-only.png
+expect_err 'GL cannot render'
+expect_err 'shininess = 810 is outside GL.s range'
+expect_no_file reference-only.png
 
 # The good ones pass, and check prints what it found.
 expect 0 "$LIGHTLAB" check "$lit" "$SOURCE_DIR"/app/scenes/*.toml

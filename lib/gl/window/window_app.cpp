@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -44,6 +45,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// CPU time of the whole process (every thread, llvmpipe's included), in ms: what a frame costs
+// whatever else the machine runs.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 std::string glfwErrorText() {
@@ -644,12 +653,13 @@ void UiSession::run() {
   ImGui_ImplOpenGL2_Init();
 
   Input& in = inputOf(window_);
-  Series frames, idle, busy;
+  Series frames, idle, busy, idleCpu;
   int settle = 3;  // frames to draw after an event (ImGui settles hover and layout)
   std::ofstream log;
   if (!options_.timingLog.empty()) {
     log.open(options_.timingLog);
-    log << "frame,frame_ms,idle,workers_busy,ui_draw_ms,swap_ms,gl_ms,reference_ms,revision\n";
+    log << "frame,frame_ms,cpu_ms,idle,workers_busy,ui_draw_ms,swap_ms,gl_ms,reference_ms,"
+           "revision\n";
   }
   for (int frame = 0; !glfwWindowShouldClose(window_); ++frame) {
     if (scripted() && frame >= options_.frames) break;
@@ -663,6 +673,7 @@ void UiSession::run() {
     if (in.events > 0) settle = 3;
     in.events = in.refreshes = 0;
     const auto start = Clock::now();
+    const double cpuStart = processCpuMs();
     if (options_.exercise) exercise(frame);
     if (options_.onFrame) options_.onFrame(frame);
     if (scripted() && options_.hoverX >= 0 && options_.hoverY >= 0)
@@ -718,17 +729,19 @@ void UiSession::run() {
     glfwSwapBuffers(window_);
     const auto end = Clock::now();
     const double ms = msBetween(start, end) - waited;
+    const double cpuMs = processCpuMs() - cpuStart;
     uiMs_ = ms;
     frames.add(ms);
     // Idle: nothing edited, nothing new to show, and nothing rendering behind the UI.
     const bool wasIdle = editor_.revision() == before && !newGl && !newRef && !workersBusy;
     (wasIdle ? idle : busy).add(ms);
+    if (wasIdle) idleCpu.add(cpuMs);
     result_.report.frames = frame + 1;
     if (log.is_open()) {
-      log << frame << "," << ms << "," << (wasIdle ? 1 : 0) << "," << (workersBusy ? 1 : 0) << ","
-          << msBetween(uiStart, uiDrawn) << "," << msBetween(swapStart, end) << ","
-          << (newGl ? gl_->totalMs : 0.0) << "," << (newRef ? reference_->totalMs : 0.0) << ","
-          << editor_.revision() << "\n";
+      log << frame << "," << ms << "," << cpuMs << "," << (wasIdle ? 1 : 0) << ","
+          << (workersBusy ? 1 : 0) << "," << msBetween(uiStart, uiDrawn) << ","
+          << msBetween(swapStart, end) << "," << (newGl ? gl_->totalMs : 0.0) << ","
+          << (newRef ? reference_->totalMs : 0.0) << "," << editor_.revision() << "\n";
     }
   }
   glfwGetFramebufferSize(window_, &result_.report.width, &result_.report.height);
@@ -736,6 +749,8 @@ void UiSession::run() {
   r.frameMeanMs = frames.mean();
   r.frameMaxMs = frames.max;
   r.idleMeanMs = idle.mean();
+  r.idleCpuMeanMs = idleCpu.mean();
+  r.idleCpuMaxMs = idleCpu.max;
   r.idleMaxMs = idle.max;
   r.busyMeanMs = busy.mean();
   r.busyMaxMs = busy.max;

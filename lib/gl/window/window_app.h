@@ -42,8 +42,9 @@ struct WindowReport {
   int width = 0, height = 0;      // the window's framebuffer at the end
   // UI thread, per frame (event handling, ImGui, upload of new results, swap), in ms.
   double frameMeanMs = 0, frameMaxMs = 0;
-  double idleMeanMs = 0, idleMaxMs = 0;  // frames where nothing changed
-  double busyMeanMs = 0, busyMaxMs = 0;  // frames with an edit or a new result
+  double idleMeanMs = 0, idleMaxMs = 0;        // frames where nothing changed or rendered behind
+  double idleCpuMeanMs = 0, idleCpuMaxMs = 0;  // their CPU time, all threads of the process
+  double busyMeanMs = 0, busyMaxMs = 0;        // frames with an edit or a new result
   int glRenders = 0, referenceRenders = 0;
   double glMeanMs = 0, glMaxMs = 0;                // behind the UI: prepare + draw + read back
   double referenceMeanMs = 0, referenceMaxMs = 0;  // behind the UI: prepare + render
