@@ -90,6 +90,7 @@ int runWindowCommand(const WindowArgs& a) {
         {"ui", !a.noUi},
         {"frame_ms", {{"mean", s.frameMeanMs}, {"max", s.frameMaxMs}}},
         {"idle_frame_ms", {{"mean", s.idleMeanMs}, {"max", s.idleMaxMs}}},
+        {"idle_frame_cpu_ms", {{"mean", s.idleCpuMeanMs}, {"max", s.idleCpuMaxMs}}},
         {"busy_frame_ms", {{"mean", s.busyMeanMs}, {"max", s.busyMaxMs}}},
         {"gl", {{"renders", s.glRenders}, {"mean_ms", s.glMeanMs}, {"max_ms", s.glMaxMs}}},
         {"reference",

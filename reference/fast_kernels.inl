@@ -25,9 +25,9 @@ LL_INLINE F8 load8(const float* p) {
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-LL_INLINE void store8(float* p, F8 v) { __builtin_memcpy(p, &v, sizeof v); }
+LL_INLINE void store8(float* p, const F8& v) { __builtin_memcpy(p, &v, sizeof v); }
 
-LL_INLINE F8 sqrt8(F8 x) {  // IEEE square root, lane by lane
+LL_INLINE F8 sqrt8(const F8& x) {  // IEEE square root, lane by lane
 #if LIGHTLAB_FAST_AVX2
   return _mm256_sqrt_ps(x);
 #else
@@ -36,7 +36,7 @@ LL_INLINE F8 sqrt8(F8 x) {  // IEEE square root, lane by lane
   return r;
 #endif
 }
-LL_INLINE F8 fma8(F8 a, F8 b, F8 c) {  // llvmpipe's fmuladd, fused (std::fma)
+LL_INLINE F8 fma8(const F8& a, const F8& b, const F8& c) {  // llvmpipe's fmuladd, fused (std::fma)
 #if LIGHTLAB_FAST_AVX2
   return _mm256_fmadd_ps(a, b, c);
 #else
@@ -45,22 +45,23 @@ LL_INLINE F8 fma8(F8 a, F8 b, F8 c) {  // llvmpipe's fmuladd, fused (std::fma)
   return r;
 #endif
 }
-LL_INLINE F8 maxZero8(F8 x) {  // ScalarOps::maxZero: x > 0 ? x : 0 (−0 and NaN give +0)
+LL_INLINE F8 maxZero8(const F8& x) {  // ScalarOps::maxZero: x > 0 ? x : 0 (−0 and NaN give +0)
   const F8 zero{};
   return x > zero ? x : zero;
 }
-LL_INLINE F8 clampUnit8(F8 x) {  // ScalarOps::clampUnit: x > 0 ? (x < 1 ? x : 1) : 0
+LL_INLINE F8 clampUnit8(const F8& x) {  // ScalarOps::clampUnit: x > 0 ? (x < 1 ? x : 1) : 0
   const F8 zero{}, one = splat(1.0f);
   return x > zero ? (x < one ? x : one) : zero;
 }
 // dotGpu: ((z·z' + y·y') + x·x').
-LL_INLINE F8 dot8(F8 ax, F8 ay, F8 az, F8 bx, F8 by, F8 bz) {
+LL_INLINE F8 dot8(const F8& ax, const F8& ay, const F8& az, const F8& bx, const F8& by,
+                   const F8& bz) {
   return (az * bz + ay * by) + ax * bx;
 }
 
 // ScalarOps<float>::pow per lane where `active`: y = 0 gives 1 (0⁰ = 1), else glibc's powf, the
 // function the scalar path calls. Inactive lanes give 0.
-LL_INLINE F8 powWhere(I8 active, F8 x, float y, int lanes) {
+LL_INLINE F8 powWhere(const I8& active, const F8& x, float y, int lanes) {
   F8 r{};
   for (int l = 0; l < lanes; ++l)
     if (active[l]) r[l] = y == 0.0f ? 1.0f : __builtin_powf(x[l], y);
@@ -68,7 +69,7 @@ LL_INLINE F8 powWhere(I8 active, F8 x, float y, int lanes) {
 }
 
 // One bit per lane whose mask is set (lane 0 the lowest).
-LL_INLINE unsigned movemask8(I8 m) {
+LL_INLINE unsigned movemask8(const I8& m) {
 #if LIGHTLAB_FAST_AVX2
   return unsigned(_mm256_movemask_ps(reinterpret_cast<__m256>(m)));
 #else
@@ -84,7 +85,7 @@ LL_INLINE unsigned movemask8(I8 m) {
 LL_INLINE std::int32_t snapScalar(float scaled) {
   return static_cast<std::int32_t>(_mm_cvtss_si64(_mm_set_ss(scaled)));
 }
-LL_INLINE void snap8(F8 window, std::int32_t* out, int lanes) {
+LL_INLINE void snap8(const F8& window, std::int32_t* out, int lanes) {
   const F8 scaled = (window - splat(0.5f)) * splat(kSubpixelOne);
 #if LIGHTLAB_FAST_AVX2
   I8 r = reinterpret_cast<I8>(_mm256_cvtps_epi32(scaled));
@@ -99,7 +100,7 @@ LL_INLINE void snap8(F8 window, std::int32_t* out, int lanes) {
 // Vertex transform (transform.h, raster.cpp toWindow, clip.cpp clipMask), T = float.
 
 // transformColumns: ((x·c0 + y·c1) + z·c2) + c3, component r, m column-major.
-LL_INLINE F8 column8(const float* m, int r, F8 x, F8 y, F8 z) {
+LL_INLINE F8 column8(const float* m, int r, const F8& x, const F8& y, const F8& z) {
   return ((x * splat(m[r]) + y * splat(m[4 + r])) + z * splat(m[8 + r])) + splat(m[12 + r]);
 }
 

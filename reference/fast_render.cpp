@@ -529,19 +529,6 @@ class FastRenderer {
   }
 
   // Clears the rows that may hold fragments (all of them after setUp).
-  // The vertices of a triangle drawn a few entries later: the tile reads them out of order.
-  static constexpr std::uint32_t kPrefetch = 6;
-  void prefetch(const BinEntry& entry) const {
-    if (entry.index & kClippedBit) return;
-    const ObjectData<T>& d = s_->objects[entry.object];
-    const std::uint32_t* index = d.mesh->indices.data() + 3 * std::size_t(entry.index);
-    for (int i = 0; i < 3; ++i) {
-      const std::size_t g = d.vertexBase + index[i];
-      __builtin_prefetch(&s_->window[g]);
-      __builtin_prefetch(s_->colour.data() + g * std::size_t(colourStride_));
-    }
-  }
-
   void clearTile(fast::Tile<T>& tile) const {
     if (tile.dirtyEnd <= tile.dirtyBegin) return;
     const int first = tile.dirtyBegin * kTileSize;
@@ -575,7 +562,6 @@ class FastRenderer {
       const Chunk<T>& chunk = s.chunks[c];
       const std::uint32_t begin = chunk.offsets[tileIndex], end = chunk.offsets[tileIndex + 1];
       for (std::uint32_t e = begin; e < end; ++e) {
-        if (e + kPrefetch < end) prefetch(chunk.entries[e + kPrefetch]);
         const BinEntry& entry = chunk.entries[e];
         const ObjectData<T>& d = s.objects[entry.object];
         fast::TriangleRef<T> tri;

@@ -28,7 +28,12 @@ glm::vec3 f3(const D3& v) { return glm::vec3(float(v.x), float(v.y), float(v.z))
 // The unit vector at angle `a` (radians) from `axis`, turned towards `towards`.
 D3 tilt(const D3& axis, const D3& towards, double a) {
   const D3 x = unit(axis);
-  const D3 t = unit(towards - glm::dot(towards, x) * x);
+  D3 t = towards - glm::dot(towards, x) * x;
+  if (glm::dot(t, t) < 1e-18 * glm::dot(towards, towards)) {  // parallel: any perpendicular
+    const D3 other = std::abs(x.x) < 0.9 ? D3(1, 0, 0) : D3(0, 0, 1);
+    t = other - glm::dot(other, x) * x;
+  }
+  t = unit(t);
   return std::cos(a) * x + std::sin(a) * t;
 }
 // A unit vector n with n·l = c (l unit), in the plane of l and `side`.

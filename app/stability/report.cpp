@@ -1,5 +1,6 @@
 #include "report.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -271,14 +272,19 @@ std::string reportHtml(const ReportInput& in) {
   o << "<table><tr><th>family</th><th>case</th><th>condition κ</th><th>GL bound</th>"
        "<th>llvmpipe feedback</th><th>llvmpipe probe</th><th>llvmpipe triangle</th>"
        "<th>softpipe probe</th><th>softpipe triangle</th><th>reference float</th>"
-       "<th>reference double</th><th>verdict</th></tr>\n";
+       "<th>reference double</th><th>GL error / bound</th><th>verdict</th></tr>\n";
   for (const CaseResult& r : in.results) {
     o << "<tr class=\"" << verdictName(r.verdict) << "\"><td>" << familyName(r.c->family)
       << "</td><td><a href=\"#" << html(r.c->name) << "\">" << html(r.c->name) << "</a></td>"
       << "<td class=n>" << formatNumber(r.condition) << "</td><td class=n>"
       << formatNumber(r.glBound) << "</td>";
-    for (const RendererSummary& s : r.renderers) o << "<td class=n>" << errorCell(s) << "</td>";
-    o << "<td>" << verdictName(r.verdict) << "</td></tr>\n";
+    double ratio = 0;
+    for (std::size_t i = 0; i < kRenderers; ++i) {
+      o << "<td class=n>" << errorCell(r.renderers[i]) << "</td>";
+      if (isGl(Renderer(i)) && r.renderers[i].run) ratio = std::max(ratio, r.renderers[i].maxRatio);
+    }
+    o << "<td class=n>" << formatNumber(ratio) << "</td><td>" << verdictName(r.verdict)
+      << "</td></tr>\n";
   }
   o << "</table>\n";
 

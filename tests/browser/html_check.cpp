@@ -3,7 +3,7 @@
 // decoded (naturalWidth > 0), no console error, no uncaught exception, no failed request, and
 // every link to a local file pointing to one that exists. Optionally keeps a full-page
 // screenshot. Any HTML file: the gallery's index.html, the conform and report pages.
-//   html_check [--chromium PATH] [--screenshot OUT.png] [--timeout SECONDS] FILE.html
+//   html_check [--chromium PATH] [--screenshot OUT.png | --screenshot-dir DIR] FILE.html...
 // Exit: 0 clean; 1 a problem (each one printed); 2 usage; 3 Chromium could not be run;
 // 77 no Chromium at all (CTest: skipped).
 #include <nlohmann/json.hpp>
@@ -38,8 +38,9 @@ constexpr int kExitClean = 0, kExitProblem = 1, kExitUsage = 2, kExitEnvironment
 
 struct Options {
   std::string chromium = "/usr/bin/chromium";
-  std::string screenshot;
-  std::string file;
+  std::string screenshot;     // one page: its screenshot
+  std::string screenshotDir;  // several: DIR/<folder>-<stem>.png each
+  std::vector<std::string> files;
   int timeoutSeconds = 60;
   int width = 1280;
 };
@@ -195,7 +196,9 @@ class Browser {
       done += std::size_t(n);
     }
     for (;;) {
-      json reply = next(deadline_);
+      std::optional<json> answer = next(deadline_);
+      if (!answer) throw BrowserFailure{method + ": no answer from the browser in time"};
+      json& reply = *answer;
       if (reply.contains("id") && reply["id"] == id) {
         if (reply.contains("error"))
           throw BrowserFailure{method + ": " + reply["error"].value("message", "error")};
@@ -212,18 +215,14 @@ class Browser {
       events_.erase(events_.begin());
       return e;
     }
-    try {
-      return next(until);
-    } catch (const BrowserFailure&) {
-      if (Clock::now() >= until) return std::nullopt;
-      throw;
-    }
+    return next(until);
   }
 
   void setDeadline(Clock::time_point deadline) { deadline_ = deadline; }
 
  private:
-  json next(Clock::time_point until) {
+  // The next message, or nullopt at the deadline; a browser that exits is a failure.
+  std::optional<json> next(Clock::time_point until) {
     for (;;) {
       const std::size_t end = buffer_.find('\0');
       if (end != std::string::npos) {
@@ -234,7 +233,7 @@ class Browser {
       }
       const auto left =
           std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
-      if (left <= 0) throw BrowserFailure{"no answer from the browser in time"};
+      if (left <= 0) return std::nullopt;
       pollfd p{read_, POLLIN, 0};
       const int ready = ::poll(&p, 1, int(std::min<long long>(left, 1000)));
       if (ready < 0 && errno != EINTR)
@@ -329,12 +328,111 @@ bool writeAtomic(const std::string& path, const std::vector<unsigned char>& byte
   return !ec;
 }
 
+// Loads one page in a fresh tab and lists its problems; keeps a screenshot if asked.
+std::vector<std::string> checkPage(Browser& browser, const fs::path& file,
+                                   const std::string& screenshot, const Options& options) {
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::seconds(options.timeoutSeconds);
+  browser.setDeadline(deadline);
+  const std::string target =
+      browser.call("Target.createTarget", {{"url", "about:blank"}})["targetId"];
+  const std::string session =
+      browser.call("Target.attachToTarget", {{"targetId", target}, {"flatten", true}})["sessionId"];
+  for (const char* domain : {"Page.enable", "Runtime.enable", "Log.enable", "Network.enable"})
+    browser.call(domain, json::object(), session);
+  auto setHeight = [&](int height) {
+    browser.call(
+        "Emulation.setDeviceMetricsOverride",
+        {{"width", options.width}, {"height", height}, {"deviceScaleFactor", 1}, {"mobile", false}},
+        session);
+  };
+  setHeight(900);
+  EventLog log;
+  const std::string url = "file://" + percentEncodePath(file.string());
+  const json navigated = browser.call("Page.navigate", {{"url", url}}, session);
+  const bool navigationFailed = navigated.contains("errorText");
+  if (navigationFailed)
+    log.problems.push_back("navigation failed: " + navigated["errorText"].get<std::string>());
+  // Every image and script of the page has loaded (or failed) when the load event fires.
+  while (!log.loaded && !navigationFailed) {
+    auto e = browser.event(deadline);
+    if (!e) break;
+    if (e->value("sessionId", "") == session) log.take(*e);
+  }
+  if (!log.loaded && !navigationFailed)
+    log.problems.push_back("the load event did not fire within " +
+                           std::to_string(options.timeoutSeconds) + " s");
+  // Late errors (timers, images decoded after load) have half a second to show.
+  const auto settle = Clock::now() + std::chrono::milliseconds(500);
+  while (auto e = browser.event(settle))
+    if (e->value("sessionId", "") == session) log.take(*e);
+
+  const char* inspect = R"js(JSON.stringify({
+    images: Array.from(document.images).map(i => ({src: i.currentSrc || i.src,
+      complete: i.complete, width: i.naturalWidth, height: i.naturalHeight})),
+    links: Array.from(document.querySelectorAll('a[href]')).map(a => a.href),
+    height: Math.max(document.documentElement.scrollHeight,
+                     document.body ? document.body.scrollHeight : 0)}))js";
+  const json evaluated =
+      browser.call("Runtime.evaluate", {{"expression", inspect}, {"returnByValue", true}}, session);
+  const json page = json::parse(evaluated["result"].value("value", "{}"), nullptr, false);
+  if (page.is_discarded() || !page.contains("images"))
+    throw BrowserFailure{"cannot inspect " + file.string()};
+  std::size_t images = 0, links = 0;
+  for (const auto& img : page["images"]) {
+    ++images;
+    if (!img.value("complete", false) || img.value("width", 0) == 0)
+      log.problems.push_back("image not loaded: " + img.value("src", "?"));
+  }
+  for (const auto& a : page["links"]) {
+    const std::string href = a.get<std::string>();
+    if (!href.starts_with("file://")) continue;  // no network here: only local files
+    ++links;
+    std::string path = href.substr(7);
+    path = path.substr(0, path.find_first_of("#?"));
+    if (!fs::exists(percentDecode(path))) log.problems.push_back("broken link: " + href);
+  }
+  if (!screenshot.empty()) {
+    const int height = std::max(1, std::min(page.value("height", 900), 16384));
+    setHeight(height);
+    const json shot = browser.call("Page.captureScreenshot", {{"format", "png"}}, session);
+    const auto png = base64Decode(shot.value("data", ""));
+    if (png.size() < 8 || !writeAtomic(screenshot, png))
+      throw BrowserFailure{"cannot write the screenshot " + screenshot};
+    std::cout << "screenshot: " << screenshot << " (" << options.width << " x " << height << ", "
+              << png.size() << " bytes)\n";
+  }
+  browser.call("Target.closeTarget", {{"targetId", target}});
+  for (const auto& p : log.problems) std::cout << file.string() << ": " << p << "\n";
+  std::cout << file.string() << ": " << images << " images, " << links << " local links, "
+            << log.problems.size() << " problems ("
+            << std::chrono::duration<double>(Clock::now() - start).count() << " s)\n";
+  return log.problems;
+}
+
+// DIR/<parent>-<stem>.png: index.html pages in different folders keep apart.
+std::string screenshotPath(const Options& options, const fs::path& file) {
+  if (options.files.size() == 1 && !options.screenshot.empty()) return options.screenshot;
+  if (options.screenshotDir.empty()) return {};
+  return (fs::path(options.screenshotDir) /
+          (file.parent_path().filename().string() + "-" + file.stem().string() + ".png"))
+      .string();
+}
+
 int check(const Options& options) {
-  std::error_code ec;
-  const fs::path file = fs::absolute(options.file, ec);
-  if (ec || !fs::is_regular_file(file)) {
-    std::cerr << options.file << ": error: not a file\n";
-    return kExitUsage;
+  std::vector<fs::path> files;
+  for (const auto& f : options.files) {
+    std::error_code ec;
+    const fs::path file = fs::absolute(f, ec);
+    if (ec || !fs::is_regular_file(file)) {
+      std::cerr << f << ": error: not a file\n";
+      return kExitUsage;
+    }
+    files.push_back(file);
+  }
+  if (!options.screenshotDir.empty()) {
+    std::error_code ec;
+    fs::create_directories(options.screenshotDir, ec);
   }
   if (::access(options.chromium.c_str(), X_OK) != 0) {
     std::cout << "SKIP: no Chromium at " << options.chromium << " (./setup.sh --tests)\n";
@@ -346,85 +444,14 @@ int check(const Options& options) {
     return kExitEnvironment;
   }
   const fs::path profile = profileTemplate;
-  std::vector<std::string> problems;
+  std::size_t problems = 0;
   int result = kExitClean;
-  std::size_t images = 0, links = 0;
   {
     Browser browser(options, profile);
     try {
-      const auto start = Clock::now();
-      browser.setDeadline(start + std::chrono::seconds(options.timeoutSeconds));
-      const std::string target =
-          browser.call("Target.createTarget", {{"url", "about:blank"}})["targetId"];
-      const std::string session = browser.call(
-          "Target.attachToTarget", {{"targetId", target}, {"flatten", true}})["sessionId"];
-      for (const char* domain : {"Page.enable", "Runtime.enable", "Log.enable", "Network.enable"})
-        browser.call(domain, json::object(), session);
-      browser.call(
-          "Emulation.setDeviceMetricsOverride",
-          {{"width", options.width}, {"height", 900}, {"deviceScaleFactor", 1}, {"mobile", false}},
-          session);
-      EventLog log;
-      const std::string url = "file://" + percentEncodePath(file.string());
-      const json navigated = browser.call("Page.navigate", {{"url", url}}, session);
-      const bool navigationFailed = navigated.contains("errorText");
-      if (navigationFailed)
-        log.problems.push_back("navigation failed: " + navigated["errorText"].get<std::string>());
-      // Every image and script of the page has loaded (or failed) when the load event fires.
-      const auto deadline = start + std::chrono::seconds(options.timeoutSeconds);
-      while (!log.loaded && !navigationFailed) {
-        auto e = browser.event(deadline);
-        if (!e) break;
-        if (e->value("sessionId", "") == session) log.take(*e);
+      for (const fs::path& file : files) {
+        problems += checkPage(browser, file, screenshotPath(options, file), options).size();
       }
-      if (!log.loaded && !navigationFailed)
-        log.problems.push_back("the load event did not fire within " +
-                               std::to_string(options.timeoutSeconds) + " s");
-      // Late errors (timers, images decoded after load) have half a second to show.
-      const auto settle = Clock::now() + std::chrono::milliseconds(500);
-      while (auto e = browser.event(settle))
-        if (e->value("sessionId", "") == session) log.take(*e);
-
-      const char* inspect = R"js(JSON.stringify({
-        images: Array.from(document.images).map(i => ({src: i.currentSrc || i.src,
-          complete: i.complete, width: i.naturalWidth, height: i.naturalHeight})),
-        links: Array.from(document.querySelectorAll('a[href]')).map(a => a.href),
-        height: Math.max(document.documentElement.scrollHeight,
-                         document.body ? document.body.scrollHeight : 0)}))js";
-      const json evaluated = browser.call(
-          "Runtime.evaluate", {{"expression", inspect}, {"returnByValue", true}}, session);
-      const json page = json::parse(evaluated["result"].value("value", "{}"), nullptr, false);
-      if (page.is_discarded() || !page.contains("images"))
-        throw BrowserFailure{"cannot inspect the page"};
-      for (const auto& img : page["images"]) {
-        ++images;
-        if (!img.value("complete", false) || img.value("width", 0) == 0)
-          log.problems.push_back("image not loaded: " + img.value("src", "?"));
-      }
-      for (const auto& a : page["links"]) {
-        const std::string href = a.get<std::string>();
-        if (!href.starts_with("file://")) continue;  // no network here: only local files
-        ++links;
-        std::string path = href.substr(7);
-        path = path.substr(0, path.find_first_of("#?"));
-        if (!fs::exists(percentDecode(path))) log.problems.push_back("broken link: " + href);
-      }
-      if (!options.screenshot.empty()) {
-        const int height = std::min(page.value("height", 900), 16384);
-        browser.call("Emulation.setDeviceMetricsOverride",
-                     {{"width", options.width},
-                      {"height", std::max(height, 1)},
-                      {"deviceScaleFactor", 1},
-                      {"mobile", false}},
-                     session);
-        const json shot = browser.call("Page.captureScreenshot", {{"format", "png"}}, session);
-        const auto png = base64Decode(shot.value("data", ""));
-        if (png.size() < 8 || !writeAtomic(options.screenshot, png))
-          throw BrowserFailure{"cannot write the screenshot " + options.screenshot};
-        std::cout << "screenshot: " << options.screenshot << " (" << options.width << " x "
-                  << height << ", " << png.size() << " bytes)\n";
-      }
-      problems = log.problems;
       try {
         browser.call("Browser.close");
       } catch (const BrowserFailure&) {
@@ -435,13 +462,15 @@ int check(const Options& options) {
       result = kExitEnvironment;
     }
   }
+  std::error_code ec;
   fs::remove_all(profile, ec);
   if (result != kExitClean) return result;
-  for (const auto& p : problems) std::cout << options.file << ": " << p << "\n";
-  std::cout << options.file << ": " << images << " images, " << links << " local links, "
-            << problems.size() << " problems\n";
-  return problems.empty() ? kExitClean : kExitProblem;
+  return problems ? kExitProblem : kExitClean;
 }
+
+constexpr const char* kUsage =
+    "usage: html_check [--chromium PATH] [--screenshot OUT.png | --screenshot-dir DIR]\n"
+    "                  [--timeout SECONDS] [--width PX] FILE.html...\n";
 
 }  // namespace
 
@@ -451,7 +480,7 @@ int main(int argc, char** argv) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
       if (i + 1 >= argc) {
-        std::cerr << arg << " needs a value\n";
+        std::cerr << arg << " needs a value\n" << kUsage;
         std::exit(kExitUsage);
       }
       return argv[++i];
@@ -460,21 +489,22 @@ int main(int argc, char** argv) {
       options.chromium = value();
     else if (arg == "--screenshot")
       options.screenshot = value();
+    else if (arg == "--screenshot-dir")
+      options.screenshotDir = value();
     else if (arg == "--timeout")
       options.timeoutSeconds = std::atoi(value().c_str());
     else if (arg == "--width")
       options.width = std::atoi(value().c_str());
-    else if (!arg.starts_with("-") && options.file.empty())
-      options.file = arg;
+    else if (!arg.starts_with("-"))
+      options.files.push_back(arg);
     else {
-      std::cerr << "usage: html_check [--chromium PATH] [--screenshot OUT.png] [--timeout S] "
-                   "[--width PX] FILE.html\n";
+      std::cerr << kUsage;
       return kExitUsage;
     }
   }
-  if (options.file.empty() || options.timeoutSeconds <= 0 || options.width <= 0) {
-    std::cerr << "usage: html_check [--chromium PATH] [--screenshot OUT.png] [--timeout S] "
-                 "[--width PX] FILE.html\n";
+  if (options.files.empty() || options.timeoutSeconds <= 0 || options.width <= 0 ||
+      (!options.screenshot.empty() && options.files.size() > 1)) {
+    std::cerr << kUsage;
     return kExitUsage;
   }
   return check(options);

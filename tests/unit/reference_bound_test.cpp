@@ -367,7 +367,11 @@ TEST(ReferenceBound, OverflowAndFlushedUnderflowAreUnbounded) {
       boundAt<FloatArithmetic>(specularSetup({0, 0.6f, 0.8f}, 10.0f), {0, 0, -3}, tiny, true);
   EXPECT_TRUE(glTiny.primary[0].unbounded);
   EXPECT_FALSE(floatTiny.primary[0].unbounded);
-  EXPECT_LT(floatTiny.primary[0].error, 1e-5L);
+  // Finite, but not small: the products (0.6·2^-70)² are subnormal, each carrying up to 2^-149
+  // absolute (2^-9 relative to |n|² = 2^-140), and the shininess 10 multiplies the normal's
+  // relative error: about 10⁻², where a normal-range normal gives 10⁻⁶.
+  EXPECT_TRUE(std::isfinite(double(floatTiny.primary[0].error)));
+  EXPECT_LT(floatTiny.primary[0].error, 0.1L);
 }
 
 TEST(ReferenceBound, QuadTruthIsTheLongDoubleResultToItsPrecision) {

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -63,8 +64,10 @@ TEST(StabilityCases, TheSameSeedGivesTheSameProbesAndAnotherSeedOthers) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].probes.size(), b[i].probes.size());
     for (std::size_t k = 0; k < a[i].probes.size(); ++k) {
-      EXPECT_EQ(a[i].probes[k].position, b[i].probes[k].position);
-      EXPECT_EQ(a[i].probes[k].normal, b[i].probes[k].normal);
+      // Bit for bit (a NaN normal is a case's input, and NaN != NaN).
+      EXPECT_EQ(std::memcmp(&a[i].probes[k], &b[i].probes[k], 2 * sizeof(glm::vec3)), 0)
+          << a[i].name << " probe " << k;
+      EXPECT_EQ(a[i].probes[k].label, b[i].probes[k].label);
     }
     for (std::size_t k = 0; k < a[i].probes.size() && k < c[i].probes.size(); ++k)
       differs = differs || a[i].probes[k].normal != c[i].probes[k].normal;
@@ -179,8 +182,15 @@ TEST(StabilityVerdicts, UnderflowBeyondTheRequiredRangeIsUndefined) {
   ASSERT_TRUE(c.undefinedWhy.empty());
   const CaseEvaluation e = evaluateCase(c);
   for (const ProbeEvaluation& p : e.probes) EXPECT_TRUE(p.probe.unbounded);
-  auto nan = [](std::size_t, int) { return std::numeric_limits<float>::quiet_NaN(); };
-  EXPECT_EQ(judge(c, e, syntheticRun(c, nan), std::nullopt).verdict, Verdict::Undefined);
+  // A flushing GL: NaN (or anything) where the allowance is unbounded, right elsewhere.
+  auto flushed = [&](std::size_t i, int k) {
+    const Expectation& x = e.probes[i].probe;
+    return x.channelUnbounded[k] ? std::numeric_limits<float>::quiet_NaN() : float(x.truth[k]);
+  };
+  EXPECT_EQ(judge(c, e, syntheticRun(c, flushed), std::nullopt).verdict, Verdict::Undefined);
+  // Wrong where the allowance is finite: a deviation still.
+  auto wrong = [&](std::size_t i, int k) { return flushed(i, k) + (k == 3 ? 0.5f : 0.0f); };
+  EXPECT_EQ(judge(c, e, syntheticRun(c, wrong), std::nullopt).verdict, Verdict::Deviation);
 }
 
 TEST(StabilityCases, CasesForAKeyNeedNothingTheKeyLacks) {
