@@ -1373,7 +1373,7 @@ Runner addStudy(CLI::App& cmd) {
   cmd.add_option("--size", a->size, "image size WxH for every scene (default: each scene's)");
   cmd.add_option("--slices", a->slices, "the shading study's tessellations, e.g. 8,16,32")
       ->delimiter(',')
-      ->expected(1)
+      ->allow_extra_args(false)
       ->capture_default_str();
   cmd.add_option("--shading-size", a->shadingSize, "the shading study's image side (pixels)")
       ->capture_default_str();

@@ -649,8 +649,6 @@ void UiSession::run() {
   io.IniFilename = nullptr;  // no imgui.ini left in the user's directory
   ImGui::StyleColorsDark();
   ImGui::GetStyle().WindowRounding = 0.0f;
-  if (getenv("LL_X1")) { ImGui::GetStyle().AntiAliasedFill = false; ImGui::GetStyle().AntiAliasedLines = false; }
-  if (getenv("LL_X2")) ImGui::GetStyle().Colors[ImGuiCol_WindowBg].w = 1.0f;
   ImGui_ImplGlfw_InitForOpenGL(window_, true);
   ImGui_ImplOpenGL2_Init();
 
@@ -884,7 +882,7 @@ void UiSession::drawFrame(int width, int height) {
   ImGui::Render();
   uiGl_.glViewport(0, 0, width, height);
   uiGl_.glClearColor(0.12f, 0.12f, 0.13f, 1.0f);
-  if (!getenv("LL_X3")) uiGl_.glClear(GL_COLOR_BUFFER_BIT);
+  uiGl_.glClear(GL_COLOR_BUFFER_BIT);
   ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
 }
 
