@@ -21,6 +21,8 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl2.h>
 #include <imgui.h>
+#include <glm/ext/matrix_transform.hpp>
+#include <glm/trigonometric.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -202,6 +204,7 @@ constexpr const char* kKeyList[][2] = {
     {"? or F1", "this list"},
     {"1 2 3 4", "view: GL, reference, side by side, diff heatmap"},
     {"drag", "orbit the camera (left button on the picture)"},
+    {"right drag", "move the light of the open tab about the scene's centre"},
     {"wheel", "zoom"},
     {"R", "reset the camera"},
     {"W", "all lights fixed to the world / to the eye"},
@@ -568,6 +571,7 @@ class UiSession : public Session {
   void pictures(ImVec2 origin, ImVec2 size);
   void picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id);
   void hoverTooltip(int px, int py);
+  void moveLight(int light, float yawDegrees, float pitchDegrees);
   void listingPanel(float x, float y, float w, float h);
   void keysWindow();
 
@@ -593,6 +597,7 @@ class UiSession : public Session {
   bool scrollToChange_ = false;
   std::string listingCause_;
   int object_ = 0;
+  int lightTab_ = 0;  // the light whose tab is open: the right drag moves it
   bool allObjects_ = false;
   Series glTimes_, referenceTimes_;
   double uiMs_ = 0;
@@ -928,6 +933,7 @@ void UiSession::controlsPanel(float x, float y, float w, float h) {
         std::snprintf(label, sizeof label, "%s%d###light%d", editor_.state().lightOn[i] ? "*" : "",
                       i, i);
         if (ImGui::BeginTabItem(label)) {
+          lightTab_ = i;
           lightPanel(i);
           ImGui::EndTabItem();
         }
@@ -1276,10 +1282,15 @@ void UiSession::picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id
   // The picture is a widget: dragging it orbits the camera (even past its edge), the wheel
   // zooms, and the hover shows the terms at the pixel.
   ImGui::SetCursorScreenPos(at);
-  ImGui::InvisibleButton(id, size);
+  ImGui::InvisibleButton(id, size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
   ImGuiIO& io = ImGui::GetIO();
-  if (ImGui::IsItemActive() && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0))
-    editor_.orbit(io.MouseDelta.x * 0.5f, io.MouseDelta.y * 0.5f);
+  if (ImGui::IsItemActive() && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
+    if (ImGui::IsMouseDown(ImGuiMouseButton_Right))
+      moveLight(lightTab_, io.MouseDelta.x * 0.5f, io.MouseDelta.y * 0.5f);
+    else
+      editor_.orbit(io.MouseDelta.x * 0.5f, io.MouseDelta.y * 0.5f);
+  }
   if (!ImGui::IsItemHovered()) return;
   if (io.MouseWheel != 0) editor_.zoom(std::pow(1.1f, io.MouseWheel));
   const scene::Scene& s = editor_.scene();
@@ -1287,6 +1298,28 @@ void UiSession::picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id
   const int py = int((io.MousePos.y - at.y) / size.y * float(s.image.height));
   if (px >= 0 && py >= 0 && px < s.image.width && py < s.image.height && !ImGui::IsItemActive())
     hoverTooltip(px, py);
+}
+
+// The light dragged on the picture: turned about the camera's centre (a directional light's
+// direction about the origin), left-right about the view's up axis, up-down about its right
+// axis, both taken in the light's own space.
+void UiSession::moveLight(int light, float yawDegrees, float pitchDegrees) {
+  const scene::Light& l = editor_.state().lights[std::size_t(light)];
+  const bool world = l.space == scene::LightSpace::World;
+  const glm::mat4 view = editor_.eyeFromWorld();
+  const glm::mat3 toSpace = world ? glm::transpose(glm::mat3(view)) : glm::mat3(1.0f);
+  const glm::vec3 up = glm::normalize(toSpace * glm::vec3(0, 1, 0));
+  const glm::vec3 right = glm::normalize(toSpace * glm::vec3(1, 0, 0));
+  const glm::vec3 centre = l.position.w == 0.0f ? glm::vec3(0.0f)
+                           : world
+                               ? editor_.scene().camera.center
+                               : glm::vec3(view * glm::vec4(editor_.scene().camera.center, 1.0f));
+  const glm::vec3 p = glm::vec3(l.position) / (l.position.w == 0.0f ? 1.0f : l.position.w);
+  const glm::mat4 turn = glm::rotate(glm::rotate(glm::mat4(1.0f), glm::radians(yawDegrees), up),
+                                     glm::radians(pitchDegrees), right);
+  const glm::vec3 moved = centre + glm::vec3(turn * glm::vec4(p - centre, 0.0f));
+  const float w = l.position.w == 0.0f ? 1.0f : l.position.w;
+  editor_.setLightPosition(light, glm::vec4(moved * w, l.position.w));
 }
 
 void UiSession::hoverTooltip(int px, int py) {
