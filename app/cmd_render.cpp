@@ -1,5 +1,6 @@
 // lightlab render SCENE -o FILE: one image; the format follows the extension.
 #include "common.h"
+#include "process.h"
 
 #include "reference/models.h"
 #include "reference/renderer.h"
@@ -23,6 +24,13 @@ template <class T>
 int renderReference(const scene::Scene& scene, const RenderArgs& a, int width, int height, bool png,
                     const std::string& hash) {
   const scene::PreparedScene prepared = scene::prepare(scene, width, height);
+  if (std::string memory = checkMemory("the reference render (" + a.precision + ")",
+                                       prepared.width, prepared.height,
+                                       referenceBytesPerPixel(sizeof(T), png));
+      !memory.empty()) {
+    std::cerr << "lightlab render: error: " << memory << "\n";
+    return kExitBadInput;
+  }
   reference::RenderOptions options;
   options.rgba8 = png;
   options.threads = a.threads;

@@ -198,7 +198,10 @@ GlOutcome runGl(const scene::Scene& sceneIn, const scene::PreparedScene& prepare
         out.exitCode = kExitFailed;
         return;
       }
-      backend.readPixels(out.color.pixels.data());
+      if (std::string e = backend.readPixels(out.color.pixels.data()); !e.empty()) {
+        out.error = "reading the pixels back: " + e;
+        out.exitCode = kExitFailed;
+      }
     });
     for (std::size_t i = 0; i < pixels; ++i) {
       const float alpha = out.color.pixels[i * 4 + 3];

@@ -1,5 +1,7 @@
 #include "common.h"
 
+#include "process.h"
+
 #include "builtin_scenes.h"
 #include "gl/driver.h"
 #include "scene/prepared.h"
@@ -20,15 +22,8 @@ std::optional<scene::Scene> loadSceneArg(const std::string& arg, std::string* te
   std::string source;
   if (std::filesystem::exists(arg) || arg.find('/') != std::string::npos ||
       arg.ends_with(".toml")) {
-    std::ifstream in(arg, std::ios::binary);
-    if (!in) {
-      std::cerr << arg << ": error: cannot read the scene file\n";
-      return std::nullopt;
-    }
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    source = ss.str();
-    result = scene::parseScene(source, arg);
+    // The loader refuses directories and files over its size limit before reading them.
+    result = scene::loadScene(arg, &source);
     if (result.scene) {
       result.scene->name = std::filesystem::path(arg).stem().string();
       result.scene->sourcePath = arg;
@@ -145,6 +140,16 @@ GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, 
     return out;
   }
   const scene::PreparedScene prepared = scene::prepare(scene, width, height);
+  const bool floatBuffer = format == gl::PixelFormat::RGBA32F;
+  if (std::string memory = checkMemory(std::string("a GL render (") +
+                                           (floatBuffer ? "RGBA32F" : "RGBA8") + ")",
+                                       prepared.width, prepared.height,
+                                       glBytesPerPixel(floatBuffer));
+      !memory.empty()) {
+    out.error = memory;
+    out.exitCode = kExitBadInput;
+    return out;
+  }
   gl::BackendOptions options;
   options.kind = backendKind;
   options.driver = driver;
@@ -169,10 +174,15 @@ GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, 
     return out;
   }
   out.color = image::Image(prepared.width, prepared.height);
-  backend.readPixels(out.color.pixels.data());
-  if (format == gl::PixelFormat::RGBA8) {
+  std::string readError = backend.readPixels(out.color.pixels.data());
+  if (readError.empty() && format == gl::PixelFormat::RGBA8) {
     out.color8 = image::Image8(prepared.width, prepared.height);
-    backend.readPixels8(out.color8.pixels.data());
+    readError = backend.readPixels8(out.color8.pixels.data());
+  }
+  if (!readError.empty()) {
+    out.error = "reading the pixels back: " + readError;
+    out.exitCode = kExitFailed;
+    return out;
   }
   out.drawSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

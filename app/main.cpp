@@ -1,12 +1,15 @@
 // lightlab: the OpenGL fixed-function lighting model, demonstrated and verified.
 #include "common.h"
+#include "process.h"
 
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <new>
 
 int main(int argc, char** argv) {
   using namespace lightlab::app;
+  installSignalCleanup(argc, argv);
   CLI::App app{
       "lightlab: genuine OpenGL fixed-function lighting (OSMesa) against a CPU reimplementation "
       "of GL 2.1 §2.14.1, pixel by pixel.\nScenes are TOML files or built-in gallery names "
@@ -45,7 +48,17 @@ int main(int argc, char** argv) {
     int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }
-  for (auto& [sub, run] : commands)
-    if (sub->parsed()) return run();
+  for (auto& [sub, run] : commands) {
+    if (!sub->parsed()) continue;
+    try {
+      return run();
+    } catch (const std::bad_alloc&) {
+      // An allocation the estimates did not foresee (process.h's checkMemory covers images).
+      std::cerr << "lightlab " << sub->get_name()
+                << ": error: out of memory (std::bad_alloc); a smaller --size or fewer --threads "
+                   "may fit\n";
+      return kExitEnvironment;
+    }
+  }
   return kExitBadInput;
 }

@@ -122,7 +122,10 @@ OneRaster rasterOne(gl::Backend& backend, const scene::Scene& scene, const Case&
   out.raw = driver.draw(flat, prepared, options);
   if (out.raw.ok()) {
     float rgba[4] = {0, 0, 0, 0};
-    backend.readPixels(rgba);
+    if (std::string e = backend.readPixels(rgba); !e.empty()) {
+      out.raw.error = "reading the pixel back: " + e;
+      return out;
+    }
     for (int k = 0; k < 4; ++k) out.result.color[k] = rgba[k];
     out.result.present = !(rgba[3] == 0.0f);
   }

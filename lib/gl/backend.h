@@ -59,10 +59,12 @@ class Backend {
   virtual int width() const = 0;
   virtual int height() const = 0;
   virtual PixelFormat format() const = 0;
-  // Reads the colour buffer as RGBA float (8-bit buffers as x/255), row 0 at the top.
-  virtual void readPixels(float* rgba) const = 0;
-  // 8-bit buffers only: the raw bytes, row 0 at the top.
-  virtual void readPixels8(unsigned char* rgba) const = 0;
+  // Reads the colour buffer as RGBA float (8-bit buffers as x/255), row 0 at the top. Returns
+  // what failed (the context not current, a GL error pending after glFinish or glReadPixels:
+  // "glFinish: GL_INVALID_ENUM"), empty when the pixels are GL's.
+  virtual std::string readPixels(float* rgba) const = 0;
+  // The colour buffer as 8-bit RGBA (float buffers quantized), row 0 at the top; as readPixels.
+  virtual std::string readPixels8(unsigned char* rgba) const = 0;
   // True when the image is rasterized y-down: OSMesa's window-system buffer, an FBO under
   // glClipControl(GL_UPPER_LEFT) or drawn flipped (flipY); false for a plain y-up FBO. The
   // reference rasterizes the same way.

@@ -191,24 +191,24 @@ class EglBackend final : public Backend {
     return eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) == EGL_TRUE;
   }
 
-  void readPixels(float* rgba) const override {
+  std::string readPixels(float* rgba) const override {
     if (format_ == PixelFormat::RGBA8) {
       std::vector<unsigned char> bytes(pixelCount() * 4);
-      read(GL_UNSIGNED_BYTE, bytes.data(), 1);
+      if (std::string error = read(GL_UNSIGNED_BYTE, bytes.data(), 1); !error.empty())
+        return error;
       bytesToFloats(bytes.data(), rgba, bytes.size());  // as OSMesa's backend does
-    } else {
-      read(GL_FLOAT, rgba, sizeof(float));
+      return {};
     }
+    return read(GL_FLOAT, rgba, sizeof(float));
   }
 
-  void readPixels8(unsigned char* rgba) const override {
-    if (format_ == PixelFormat::RGBA8) {
-      read(GL_UNSIGNED_BYTE, rgba, 1);
-    } else {
-      std::vector<float> floats(pixelCount() * 4);
-      read(GL_FLOAT, floats.data(), sizeof(float));
-      quantizeToBytes(floats.data(), rgba, floats.size());  // as image::quantize does
-    }
+  std::string readPixels8(unsigned char* rgba) const override {
+    if (format_ == PixelFormat::RGBA8) return read(GL_UNSIGNED_BYTE, rgba, 1);
+    std::vector<float> floats(pixelCount() * 4);
+    if (std::string error = read(GL_FLOAT, floats.data(), sizeof(float)); !error.empty())
+      return error;
+    quantizeToBytes(floats.data(), rgba, floats.size());  // as image::quantize does
+    return {};
   }
 
  private:
@@ -272,12 +272,17 @@ class EglBackend final : public Backend {
 
   // glReadPixels gives the FBO's rows in memory order, GL's y = 0 first: the image's top row
   // under clip control or drawn flipped, its bottom row for a plain y-up FBO.
-  void read(GLenum type, void* out, std::size_t channelBytes) const {
-    if (!makeCurrent()) return;
+  std::string read(GLenum type, void* out, std::size_t channelBytes) const {
+    if (!makeCurrent()) return "cannot make the EGL context current to read its pixels";
     api_.glFinish();
+    if (const GLenum error = api_.glGetError(); error != GL_NO_ERROR)
+      return "glFinish: " + enumName(error);
     api_.glReadPixels(0, 0, width_, height_, GL_RGBA, type, out);  // rows of 4·channel bytes:
                                                                    // aligned for PACK_ALIGNMENT 4
+    if (const GLenum error = api_.glGetError(); error != GL_NO_ERROR)
+      return "glReadPixels: " + enumName(error);
     if (orientation_ == EglOrientation::YUp) reverseRows(out, width_, height_, 4 * channelBytes);
+    return {};
   }
 
   EGLDisplay display_;

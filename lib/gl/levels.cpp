@@ -233,7 +233,10 @@ ProbeResult probePoints(Backend& backend, const scene::Scene& scene,
   session.finish();
   if (!session.ok()) return result;
   result.image = image::Image(width, height);
-  backend.readPixels(result.image.pixels.data());
+  if (std::string e = backend.readPixels(result.image.pixels.data()); !e.empty()) {
+    result.error = "reading the lit pass back: " + e;
+    return result;
+  }
   result.colors.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const float* c = result.image.at(pixels[i].x, pixels[i].y);
@@ -251,7 +254,10 @@ ProbeResult probePoints(Backend& backend, const scene::Scene& scene,
   // A float buffer holds b / 255 as GL converted the normalized byte; readPixels8 rounds it
   // back to b (any conversion error is far below half of 1/255).
   std::vector<std::uint8_t> bytes(std::size_t(width) * std::size_t(height) * 4);
-  backend.readPixels8(bytes.data());
+  if (std::string e = backend.readPixels8(bytes.data()); !e.empty()) {
+    result.error = "reading the id pass back: " + e;
+    return result;
+  }
   result.landedAt.assign(n, glm::ivec2(-1, -1));
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {

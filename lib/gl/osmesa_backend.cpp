@@ -81,29 +81,35 @@ class OSMesaBackend final : public Backend {
                              height_) == GL_TRUE;
   }
 
-  void readPixels(float* rgba) const override {
-    finish();
+  std::string readPixels(float* rgba) const override {
+    if (std::string error = finish(); !error.empty()) return error;
     if (format_ == PixelFormat::RGBA32F) {
       std::memcpy(rgba, floats_.data(), floats_.size() * sizeof(float));
     } else {
       bytesToFloats(bytes_.data(), rgba, bytes_.size());
     }
+    return {};
   }
 
-  void readPixels8(unsigned char* rgba) const override {
-    finish();
+  std::string readPixels8(unsigned char* rgba) const override {
+    if (std::string error = finish(); !error.empty()) return error;
     if (format_ == PixelFormat::RGBA8) {
       std::memcpy(rgba, bytes_.data(), bytes_.size());
     } else {
       quantizeToBytes(floats_.data(), rgba, floats_.size());  // as image::quantize does
     }
+    return {};
   }
 
  private:
   std::size_t pixelCount() const { return std::size_t(width_) * std::size_t(height_); }
   // OSMesa copies its render into our buffer when the context is flushed.
-  void finish() const {
-    if (makeCurrent()) api_.glFinish();
+  std::string finish() const {
+    if (!makeCurrent()) return "cannot make the OSMesa context current to read its pixels";
+    api_.glFinish();
+    const GLenum error = api_.glGetError();
+    if (error != GL_NO_ERROR) return "glFinish: " + enumName(error);
+    return {};
   }
 
   OSMesaContext context_;

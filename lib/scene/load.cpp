@@ -1344,7 +1344,7 @@ LoadResult parseScene(std::string_view text, const std::string& fileName) {
   return result;
 }
 
-LoadResult loadScene(const std::string& path) {
+LoadResult loadScene(const std::string& path, std::string* source) {
   auto unreadable = [&](std::string message) {
     LoadResult result;
     Diagnostic d;
@@ -1369,7 +1369,10 @@ LoadResult loadScene(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) return unreadable("cannot read the file");
-  return parseScene(text.str(), path);
+  std::string content = text.str();
+  LoadResult result = parseScene(content, path);
+  if (source) *source = std::move(content);
+  return result;
 }
 
 std::vector<std::string> glRefusals(const Scene& scene) {

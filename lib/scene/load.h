@@ -44,7 +44,7 @@ struct LoadResult {
 // Parses `text` as if read from `fileName` (the name appears in diagnostics).
 LoadResult parseScene(std::string_view text, const std::string& fileName);
 // Reads and parses a file; an unreadable file is a diagnostic at 0:0.
-LoadResult loadScene(const std::string& path);
+LoadResult loadScene(const std::string& path, std::string* source = nullptr);
 
 // Why GL would refuse this scene (target = "reference" with values outside GL's ranges);
 // empty when GL can render it. Each entry names the value and the rule.

@@ -54,13 +54,15 @@ TEST(CompareImages, MetricsAndVerdict) {
   Coverage c = square(4, 4, 0, 0, 4, 4);
   const auto classes = classify(c);
   image::Image a(4, 4), b(4, 4);
-  for (auto& v : a.pixels) v = 0.5f;
+  // Whole levels: 8-bit images are compared as integer levels (round half to even), so a value
+  // like 0.5 = 127.5 levels would round to 128 and 0.5 + 3/255 to 130, two levels apart.
+  for (auto& v : a.pixels) v = 100.0f / 255.0f;
   b = a;
-  b.at(1, 2)[1] = 0.5f + 3.0f / 255.0f;  // 3 levels off in green at (1, 2)
+  b.at(1, 2)[1] = 103.0f / 255.0f;  // 3 levels off in green at (1, 2)
   Tolerance t{"8-bit levels", {{"8-bit rounding", 1.0, "half a level on each side"}}, 0.0};
   const Comparison r = compareImages(a, b, classes, t, 255.0);
   EXPECT_EQ(r.interior.pixels, 16u);
-  EXPECT_NEAR(r.interior.maxAbs, 3.0, 1e-4);  // 3 levels, within float rounding of 0.5+3/255
+  EXPECT_EQ(r.interior.maxAbs, 3.0);  // integer levels: exact
   EXPECT_EQ(r.interior.worstX, 1);
   EXPECT_EQ(r.interior.worstY, 2);
   EXPECT_EQ(r.interior.worstChannel, 1);

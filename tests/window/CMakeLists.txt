@@ -61,7 +61,7 @@ foreach(scene intro-terms material-presets watt-kd-ks)
     endif()
     add_test(NAME window.timing.${scene}.${mode}
       COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lightlab> window ${scene}
-              --size 1280x720 --frames 240 --stats ${extra}
+              --size 1280x720 --frames 600 --stats ${extra}
               --timing ${CMAKE_CURRENT_BINARY_DIR}/timing-${scene}-${mode}.csv)
     set_tests_properties(window.timing.${scene}.${mode} PROPERTIES TIMEOUT 300
       LABELS "window;timing" PASS_REGULAR_EXPRESSION "\"gl_errors\":\\[\\]")

@@ -251,6 +251,30 @@ TEST(SceneEditor, LightSpaceSwitchKeepsTheLightInPlace) {
   EXPECT_FALSE(e.setLightSpace(0, scene::LightSpace::World));  // already there
 }
 
+// Dragging a light on the picture turns it about the camera's centre: its distance to the
+// centre is kept (float rotation: a few ulps a step, 20 steps of |p − c| ≈ 5 → ≲ 1e-4), and
+// one drag is one undo step.
+TEST(SceneEditor, TurningALightKeepsItsDistance) {
+  scene::Scene s = gallery("point-sources");  // positional world lights
+  SceneEditor e(s);
+  const scene::Camera& c = e.scene().camera;
+  const glm::vec3 p0 = glm::vec3(e.state().lights[0].position) / e.state().lights[0].position.w;
+  const float d0 = glm::length(p0 - c.center);
+  for (int i = 0; i < 20; ++i) ASSERT_TRUE(e.turnLight(0, 7.0f, -3.0f));
+  const glm::vec3 p1 = glm::vec3(e.state().lights[0].position) / e.state().lights[0].position.w;
+  EXPECT_NEAR(glm::length(p1 - c.center), d0, 1e-4f);
+  EXPECT_GT(glm::length(p1 - p0), 0.5f);
+  EXPECT_EQ(e.undoDepth(), 1u);
+  // A directional light keeps w = 0 and the length of its direction.
+  SceneEditor f(gallery("intro-terms"));
+  const glm::vec4 dir = f.state().lights[0].position;
+  ASSERT_EQ(dir.w, 0.0f);
+  ASSERT_TRUE(f.turnLight(0, 30.0f, 10.0f));
+  EXPECT_EQ(f.state().lights[0].position.w, 0.0f);
+  EXPECT_NEAR(glm::length(glm::vec3(f.state().lights[0].position)), glm::length(glm::vec3(dir)),
+              1e-5f);
+}
+
 // Orbit keeps the distance to the centre (float rotation: relative 1e-6 per step, 10 steps);
 // zoom divides it by the factor.
 TEST(SceneEditor, CameraOrbitAndZoom) {

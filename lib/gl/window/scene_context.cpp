@@ -38,23 +38,26 @@ class FrameBackend final : public Backend {
   bool yDown() const override { return SceneContext::yDown(target_); }
   bool makeCurrent() const override { return context_.makeCurrent(); }
 
-  void readPixels(float* rgba) const override {
+  std::string readPixels(float* rgba) const override {
     if (format_ == PixelFormat::RGBA8) {
       std::vector<unsigned char> bytes(pixelCount() * 4);
-      readPixels8(bytes.data());
+      if (std::string error = readPixels8(bytes.data()); !error.empty()) return error;
       for (std::size_t i = 0; i < bytes.size(); ++i) rgba[i] = float(bytes[i]) / 255.0f;
-      return;
+      return {};
     }
-    read(GL_FLOAT, rgba, sizeof(float));
+    return read(GL_FLOAT, rgba, sizeof(float));
   }
-  void readPixels8(unsigned char* rgba) const override { read(GL_UNSIGNED_BYTE, rgba, 1); }
+  std::string readPixels8(unsigned char* rgba) const override {
+    return read(GL_UNSIGNED_BYTE, rgba, 1);
+  }
 
  private:
   std::size_t pixelCount() const { return std::size_t(width_) * std::size_t(height_); }
   // glReadPixels returns the bottom row first (GL window coordinates); rows are reordered so
   // that row 0 is the top, as gl::Backend promises.
-  void read(GLenum type, void* out, std::size_t channelBytes) const {
-    if (!makeCurrent()) return;
+  // Errors are left pending for the caller's takeError (the window's GL is its own table).
+  std::string read(GLenum type, void* out, std::size_t channelBytes) const {
+    if (!makeCurrent()) return "cannot make the window's GL context current";
     const Api& gl = context_.api();
     gl.glFinish();
     if (target_ == FrameTarget::DefaultFramebuffer) gl.glReadBuffer(GL_BACK);
@@ -71,6 +74,7 @@ class FrameBackend final : public Backend {
       std::memcpy(a, b, row);
       std::memcpy(b, swap.data(), row);
     }
+    return {};
   }
 
   const SceneContext& context_;
@@ -240,14 +244,16 @@ Frame SceneContext::render(const scene::Scene& scene, const scene::PreparedScene
   frame.color = image::Image(width, height);
   if (request.format == PixelFormat::RGBA8) {
     frame.color8 = image::Image8(width, height);
-    backend.readPixels8(frame.color8.pixels.data());
+    if (std::string e = backend.readPixels8(frame.color8.pixels.data()); !e.empty())
+      frame.error = "reading the pixels back: " + e;
     for (std::size_t i = 0; i < frame.color8.pixels.size(); ++i)
       frame.color.pixels[i] = float(frame.color8.pixels[i]) / 255.0f;
-  } else {
-    backend.readPixels(frame.color.pixels.data());
+  } else if (std::string e = backend.readPixels(frame.color.pixels.data()); !e.empty()) {
+    frame.error = "reading the pixels back: " + e;
   }
   frame.readMs = msSince(readStart);
-  if (std::string e = takeError(); !e.empty()) frame.error = "reading the pixels back: " + e;
+  if (std::string e = takeError(); !e.empty() && frame.error.empty())
+    frame.error = "reading the pixels back: " + e;
   return frame;
 }
 

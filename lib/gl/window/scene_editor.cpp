@@ -238,6 +238,27 @@ bool SceneEditor::setLightPosition(int light, const glm::vec4& position) {
                 [&](EditableState& s) { return assign(s.lights[light].position, position); });
 }
 
+bool SceneEditor::turnLight(int light, float yawDegrees, float pitchDegrees) {
+  if (!validLight(light) || !finite(yawDegrees) || !finite(pitchDegrees)) return false;
+  const scene::Light& l = state_.lights[light];
+  const bool world = l.space == scene::LightSpace::World;
+  const glm::mat4 view = eyeFromWorld();
+  // The view's axes in the light's space (the view's rotation is orthonormal: its inverse is
+  // its transpose).
+  const glm::mat3 toSpace = world ? glm::transpose(glm::mat3(view)) : glm::mat3(1.0f);
+  const glm::vec3 up = glm::normalize(toSpace * glm::vec3(0.0f, 1.0f, 0.0f));
+  const glm::vec3 right = glm::normalize(toSpace * glm::vec3(1.0f, 0.0f, 0.0f));
+  const glm::vec3 centre = l.position.w == 0.0f ? glm::vec3(0.0f)
+                           : world              ? state_.scene.camera.center
+                                   : glm::vec3(view * glm::vec4(state_.scene.camera.center, 1.0f));
+  const float w = l.position.w == 0.0f ? 1.0f : l.position.w;
+  const glm::vec3 p = glm::vec3(l.position) / w;
+  const glm::mat4 turn = glm::rotate(glm::rotate(glm::mat4(1.0f), glm::radians(yawDegrees), up),
+                                     glm::radians(pitchDegrees), right);
+  const glm::vec3 moved = centre + glm::vec3(turn * glm::vec4(p - centre, 0.0f));
+  return setLightPosition(light, glm::vec4(moved * w, l.position.w));
+}
+
 bool SceneEditor::setLightSpace(int light, scene::LightSpace space) {
   if (!validLight(light)) return false;
   const glm::mat4 view = eyeFromWorld();

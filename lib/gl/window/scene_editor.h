@@ -53,6 +53,10 @@ class SceneEditor {
   bool setLightOn(int light, bool on);
   bool setDirectional(int light, bool directional);  // w = 0, or w = 1 keeping x, y, z
   bool setLightPosition(int light, const glm::vec4& position);
+  // The light dragged on the picture: turned about the camera's centre (a directional light's
+  // direction about the origin), left-right about the view's up axis, up-down about its right
+  // axis. Its distance to the centre is kept.
+  bool turnLight(int light, float yawDegrees, float pitchDegrees);
   // Eye-fixed lights move with the camera, world-fixed ones stay in the scene. The position
   // and spot direction are converted with the current view so the light does not jump.
   bool setLightSpace(int light, scene::LightSpace space);

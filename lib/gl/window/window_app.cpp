@@ -571,7 +571,6 @@ class UiSession : public Session {
   void pictures(ImVec2 origin, ImVec2 size);
   void picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id);
   void hoverTooltip(int px, int py);
-  void moveLight(int light, float yawDegrees, float pitchDegrees);
   void listingPanel(float x, float y, float w, float h);
   void keysWindow();
 
@@ -597,6 +596,7 @@ class UiSession : public Session {
   bool scrollToChange_ = false;
   std::string listingCause_;
   int object_ = 0;
+  ImVec4 panelBackground_{0.06f, 0.06f, 0.06f, 1.0f};  // the clear colour (see run())
   int lightTab_ = 0;  // the light whose tab is open: the right drag moves it
   bool allObjects_ = false;
   Series glTimes_, referenceTimes_;
@@ -653,7 +653,13 @@ void UiSession::run() {
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // no imgui.ini left in the user's directory
   ImGui::StyleColorsDark();
-  ImGui::GetStyle().WindowRounding = 0.0f;
+  ImGuiStyle& style = ImGui::GetStyle();
+  style.WindowRounding = 0.0f;
+  // The panels tile the window: their background is the clear colour, not a textured,
+  // blended quad over every pixel (kPanelFlags: no background). Under llvmpipe that quad was
+  // most of a frame's cost.
+  panelBackground_ = style.Colors[ImGuiCol_WindowBg];
+  panelBackground_.w = 1.0f;
   ImGui_ImplGlfw_InitForOpenGL(window_, true);
   ImGui_ImplOpenGL2_Init();
 
@@ -689,19 +695,20 @@ void UiSession::run() {
     const std::uint64_t before = editor_.revision();
     submitJobs();
     // A scripted run's last frames show the state the script left, whatever it cost.
-    double waited = 0;
+    const std::uint64_t glBefore = gl_ ? gl_->revision : 0;
+    const std::uint64_t refBefore = reference_ ? reference_->revision : 0;
+    double waited = 0, waitedCpu = 0;
     if (scripted() && frame + 2 >= options_.frames) {
       const auto w = Clock::now();
+      const double wCpu = processCpuMs();
       glWorker_->waitIdle();
       referenceWorker_->waitIdle();
       takeResults();
       submitDiff();
       diffWorker_->waitIdle();
       waited = msBetween(w, Clock::now());
+      waitedCpu = processCpuMs() - wCpu;
     }
-    const bool hadGl = gl_.has_value(), hadRef = reference_.has_value();
-    const std::uint64_t glBefore = hadGl ? gl_->revision : 0;
-    const std::uint64_t refBefore = hadRef ? reference_->revision : 0;
     takeResults();
     const bool newGl = gl_ && gl_->revision != glBefore;
     const bool newRef = reference_ && reference_->revision != refBefore;
@@ -734,7 +741,7 @@ void UiSession::run() {
     glfwSwapBuffers(window_);
     const auto end = Clock::now();
     const double ms = msBetween(start, end) - waited;
-    const double cpuMs = processCpuMs() - cpuStart;
+    const double cpuMs = processCpuMs() - cpuStart - waitedCpu;
     uiMs_ = ms;
     frames.add(ms);
     // Idle: nothing edited, nothing new to show, and nothing rendering behind the UI.
@@ -886,14 +893,14 @@ void UiSession::drawFrame(int width, int height) {
   if (!ImGui::IsAnyItemActive()) editor_.endGesture();
   ImGui::Render();
   uiGl_.glViewport(0, 0, width, height);
-  uiGl_.glClearColor(0.12f, 0.12f, 0.13f, 1.0f);
+  uiGl_.glClearColor(panelBackground_.x, panelBackground_.y, panelBackground_.z, 1.0f);
   uiGl_.glClear(GL_COLOR_BUFFER_BIT);
   ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
 }
 
-constexpr ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                         ImGuiWindowFlags_NoCollapse |
-                                         ImGuiWindowFlags_NoBringToFrontOnFocus;
+constexpr ImGuiWindowFlags kPanelFlags =
+    ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+    ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoBackground;
 constexpr ImGuiSliderFlags kClamp = ImGuiSliderFlags_AlwaysClamp;
 constexpr ImGuiColorEditFlags kColorFlags = ImGuiColorEditFlags_Float;
 
@@ -1287,7 +1294,7 @@ void UiSession::picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id
   ImGuiIO& io = ImGui::GetIO();
   if (ImGui::IsItemActive() && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
     if (ImGui::IsMouseDown(ImGuiMouseButton_Right))
-      moveLight(lightTab_, io.MouseDelta.x * 0.5f, io.MouseDelta.y * 0.5f);
+      editor_.turnLight(lightTab_, io.MouseDelta.x * 0.5f, io.MouseDelta.y * 0.5f);
     else
       editor_.orbit(io.MouseDelta.x * 0.5f, io.MouseDelta.y * 0.5f);
   }
@@ -1298,28 +1305,6 @@ void UiSession::picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id
   const int py = int((io.MousePos.y - at.y) / size.y * float(s.image.height));
   if (px >= 0 && py >= 0 && px < s.image.width && py < s.image.height && !ImGui::IsItemActive())
     hoverTooltip(px, py);
-}
-
-// The light dragged on the picture: turned about the camera's centre (a directional light's
-// direction about the origin), left-right about the view's up axis, up-down about its right
-// axis, both taken in the light's own space.
-void UiSession::moveLight(int light, float yawDegrees, float pitchDegrees) {
-  const scene::Light& l = editor_.state().lights[std::size_t(light)];
-  const bool world = l.space == scene::LightSpace::World;
-  const glm::mat4 view = editor_.eyeFromWorld();
-  const glm::mat3 toSpace = world ? glm::transpose(glm::mat3(view)) : glm::mat3(1.0f);
-  const glm::vec3 up = glm::normalize(toSpace * glm::vec3(0, 1, 0));
-  const glm::vec3 right = glm::normalize(toSpace * glm::vec3(1, 0, 0));
-  const glm::vec3 centre = l.position.w == 0.0f ? glm::vec3(0.0f)
-                           : world
-                               ? editor_.scene().camera.center
-                               : glm::vec3(view * glm::vec4(editor_.scene().camera.center, 1.0f));
-  const glm::vec3 p = glm::vec3(l.position) / (l.position.w == 0.0f ? 1.0f : l.position.w);
-  const glm::mat4 turn = glm::rotate(glm::rotate(glm::mat4(1.0f), glm::radians(yawDegrees), up),
-                                     glm::radians(pitchDegrees), right);
-  const glm::vec3 moved = centre + glm::vec3(turn * glm::vec4(p - centre, 0.0f));
-  const float w = l.position.w == 0.0f ? 1.0f : l.position.w;
-  editor_.setLightPosition(light, glm::vec4(moved * w, l.position.w));
 }
 
 void UiSession::hoverTooltip(int px, int py) {
