@@ -9,7 +9,7 @@ add_custom_command(OUTPUT ${embedded}
   COMMENT "Embedding the gallery scenes")
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(lightlab main.cpp common.cpp process.cpp comparison.cpp builtin_scenes.cpp ${command_sources} ${embedded} stability/cases.cpp stability/evaluate.cpp stability/gl_run.cpp stability/verdict.cpp stability/report.cpp)
+add_executable(lightlab main.cpp common.cpp process.cpp comparison.cpp builtin_scenes.cpp ${command_sources} ${embedded} scene_stability.cpp stability/cases.cpp stability/evaluate.cpp stability/gl_run.cpp stability/verdict.cpp stability/report.cpp)
 target_include_directories(lightlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(lightlab PRIVATE LIGHTLAB_VERSION="${PROJECT_VERSION}"
   LIGHTLAB_COMMIT="${LIGHTLAB_COMMIT}")

@@ -1,6 +1,7 @@
 // lightlab compare SCENE --out DIR: GL against the reference at every level; images,
 // heatmaps, class masks, JSON; an idiff-like summary on stdout.
 #include "common.h"
+#include "scene_stability.h"
 #include "comparison.h"
 
 #include "image/atomic_file.h"
@@ -15,7 +16,8 @@ struct CompareArgs {
   std::string scene, out = "compare", driver = "llvmpipe", size;
   std::vector<std::string> levels;
   std::string probeIn, probeOut;  // internal: the child process of the probe level
-  bool noSoftpipe = false;
+  bool noSoftpipe = false, noStability = false;
+  std::string stabilityExpected;
 };
 
 int runCompare(const CompareArgs& a) {
@@ -45,6 +47,13 @@ int runCompare(const CompareArgs& a) {
   if (!a.noSoftpipe) o.probeChildExe = selfPath();
   compare::SceneResult c = compareScene(*scene, o);
   c.sceneHash = sceneHash(text);
+  if (!a.noStability && c.exitCode != kExitEnvironment && scene::glRefusals(*scene).empty()) {
+    SceneStabilityChecks checks(a.stabilityExpected.empty() ? defaultStabilityExpectedFile()
+                                                            : a.stabilityExpected);
+    c.stability = checks.forScene(*scene);
+    // A deviation GL makes in this scene's regime that no known-deviation entry explains.
+    if (c.stability.unexpectedDeviations() > 0 && c.exitCode == kExitOk) c.exitCode = kExitFailed;
+  }
   std::cout << compare::summary(c);
   const nlohmann::json j = compare::toJson(c);
   const std::string path = (std::filesystem::path(a.out) / scene->name / "compare.json").string();
@@ -70,6 +79,10 @@ Runner addCompare(CLI::App& cmd) {
                  "only these levels: raster (raster-float, raster-rgba8), vertex, probe "
                  "(probe-llvmpipe, probe-softpipe)");
   cmd.add_flag("--no-softpipe", a->noSoftpipe, "probe level on the chosen driver only");
+  cmd.add_flag("--no-stability", a->noStability,
+               "leave out the stability cases that concern the scene (lightlab stability)");
+  cmd.add_option("--stability-expected", a->stabilityExpected,
+                 "known stability deviations (default: tests/expected_stability.json)");
   cmd.add_option("--probe-child-in", a->probeIn)->group("");
   cmd.add_option("--probe-child-out", a->probeOut)->group("");
   cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")

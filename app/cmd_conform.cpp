@@ -1,6 +1,7 @@
 // lightlab conform [SCENE…] --report DIR: compare over the gallery (default) or the given
 // scenes; a self-contained HTML report and the same in JSON.
 #include "common.h"
+#include "scene_stability.h"
 #include "comparison.h"
 
 #include "builtin_scenes.h"
@@ -22,7 +23,8 @@ struct ConformArgs {
   std::string report = "conform", expected, baseline, junit, driver = "llvmpipe", size;
   std::vector<std::string> levels;
   int threads = 0;
-  bool noSoftpipe = false;
+  bool noSoftpipe = false, noStability = false;
+  std::string stabilityExpected;
 };
 
 bool readFile(const std::string& path, std::string& text) {
@@ -96,6 +98,9 @@ int runConform(const ConformArgs& a) {
   if (a.threads > 0) ::setenv("LP_NUM_THREADS", std::to_string(a.threads).c_str(), 1);
   selectDriver(a.driver);
   Progress progress("conform", scenes.size());
+  SceneStabilityChecks stabilityChecks(
+      a.noStability ? "" : (a.stabilityExpected.empty() ? defaultStabilityExpectedFile()
+                                                         : a.stabilityExpected));
   for (const auto& [s, text] : scenes) {
     progress.step(s.name);
     compare::SceneResult r = compareScene(s, o);
@@ -104,6 +109,7 @@ int runConform(const ConformArgs& a) {
       std::cerr << "lightlab conform: error: " << r.error << "\n";
       return kExitEnvironment;
     }
+    if (!a.noStability && scene::glRefusals(s).empty()) r.stability = stabilityChecks.forScene(s);
     if (report.provenance.fields.empty()) report.provenance = r.provenance;
     report.scenes.push_back(std::move(r));
   }
@@ -156,6 +162,10 @@ Runner addConform(CLI::App& cmd) {
                  "only these levels: raster (raster-float, raster-rgba8), vertex, probe "
                  "(probe-llvmpipe, probe-softpipe)");
   cmd.add_flag("--no-softpipe", a->noSoftpipe, "probe level on the chosen driver only");
+  cmd.add_flag("--no-stability", a->noStability,
+               "leave out the stability cases that concern each scene (lightlab stability)");
+  cmd.add_option("--stability-expected", a->stabilityExpected,
+                 "known stability deviations (default: tests/expected_stability.json)");
   cmd.add_option("--threads", a->threads, "llvmpipe threads (LP_NUM_THREADS); 0: all cores");
   cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}))

@@ -108,7 +108,8 @@ int runGallery(const GalleryArgs& a) {
   int failures = 0;
   for (const auto& s : scenes) {
     progress.step(s.name);
-    Entry e{&s};
+    Entry e;
+    e.scene = &s;
     for (const auto& o : s.objects) e.triangles += scene::triangleCount(o.mesh);
     // What GL cannot show — values outside its ranges, per-pixel (Phong) lighting — the
     // reference renders, and the contact sheet says so.

@@ -78,6 +78,23 @@ int runInfo(const InfoArgs& a) {
       }
     }
   }
+  // EGL's own offer, asked without initializing a display (queries only).
+  const gl::EglInfo egl = gl::queryEgl();
+  std::cout << "\nEGL:";
+  if (!egl.error.empty()) std::cout << " " << egl.error;
+  std::cout << "\n  platforms:";
+  for (const auto& p : egl.platforms) std::cout << " " << p;
+  if (egl.platforms.empty()) std::cout << " none";
+  std::cout << "\n  devices (render --backend egl --egl-device N):";
+  if (egl.devices.empty()) std::cout << " none";
+  std::cout << "\n";
+  for (const auto& d : egl.devices) {
+    std::cout << "    " << d.index << ": "
+              << (d.software ? "software (EGL_MESA_device_software)"
+                  : d.drmDevice.empty() ? "no DRM device file"
+                                        : d.drmDevice)
+              << (d.extensions.empty() ? "" : " — " + d.extensions) << "\n";
+  }
   std::cout << "\nCPU: " << cpuFeatures() << "\n";
   std::cout << "Libraries: OpenImageIO " << LIGHTLAB_OIIO_VERSION << ", toml++ "
             << LIGHTLAB_TOML_VERSION << ", GLM " << LIGHTLAB_GLM_VERSION << ", CLI11 "

@@ -16,6 +16,7 @@ struct RenderArgs {
   std::string scene, output, renderer = "gl", backend = "osmesa", driver = "llvmpipe", size;
   std::string precision = "float";
   int threads = 0;
+  int eglDevice = -1;
 };
 
 // The reference in T: the same meshes and float matrices as GL, rasterized as llvmpipe does in
@@ -84,7 +85,8 @@ int runRender(const RenderArgs& a) {
   selectDriver(a.driver);
   GlRender r =
       renderGl(*scene, png ? gl::PixelFormat::RGBA8 : gl::PixelFormat::RGBA32F, width, height,
-               a.driver, a.backend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa);
+               a.driver, a.backend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa,
+               a.eglDevice);
   if (!r.error.empty()) {
     std::cerr << "lightlab render: error: " << r.error << "\n";
     return r.exitCode;
@@ -123,7 +125,11 @@ Runner addRender(CLI::App& cmd) {
   cmd.add_option("--backend", a->backend, "GL backend")
       ->check(CLI::IsMember({"osmesa", "egl"}))
       ->capture_default_str();
-  cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
+  cmd.add_option("--egl-device", a->eglDevice,
+                 "with --backend egl: the EGL_EXT_platform_device device to use (lightlab info "
+                 "lists them); -1, the default, is Mesa's surfaceless platform")
+      ->check(CLI::Range(-1, 63));
+  cmd.add_option("--driver", a->driver, "Mesa's Gallium driver (GALLIUM_DRIVER)")
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
       ->capture_default_str();
   cmd.add_option("--size", a->size, "image size WxH (default: the scene's)");

@@ -7,6 +7,7 @@
 // (GL must not terminate on any input, §2.1.1) is restarted after the case it died in, and that
 // case is a deviation.
 #include "common.h"
+#include "scene_stability.h"
 
 #include "gl/backend.h"
 #include "image/atomic_file.h"
@@ -132,11 +133,6 @@ int runReproChild(const StabilityArgs& a) {
 
 // --- the parent ------------------------------------------------------------------------------
 
-std::string selfPath() {
-  std::error_code ec;
-  return fs::read_symlink("/proc/self/exe", ec).string();
-}
-
 std::string quote(const std::string& s) {
   std::string q = "'";
   for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
@@ -225,20 +221,6 @@ bool readFile(const std::string& path, std::string& text) {
   return true;
 }
 
-std::string defaultExpectedFile() {
-  std::vector<fs::path> candidates = {fs::path("tests") / "expected_stability.json"};
-  const fs::path self = selfPath();
-  if (!self.empty()) {
-    // build-<x>/app/lightlab → the source tree's tests/.
-    candidates.push_back(self.parent_path().parent_path().parent_path() / "tests" /
-                         "expected_stability.json");
-  }
-  for (const fs::path& p : candidates) {
-    std::error_code ec;
-    if (fs::exists(p, ec)) return p.string();
-  }
-  return "";
-}
 
 std::string channelName(int k) {
   static const char* names[] = {"red", "green", "blue", "alpha"};
@@ -389,7 +371,7 @@ int runStability(const StabilityArgs& a) {
 
   std::vector<ExpectedDeviation> expected;
   std::string expectedFile =
-      a.noExpected ? "" : (a.expected.empty() ? defaultExpectedFile() : a.expected);
+      a.noExpected ? "" : (a.expected.empty() ? defaultStabilityExpectedFile() : a.expected);
   if (!expectedFile.empty()) {
     std::string text, error;
     if (!readFile(expectedFile, text)) {

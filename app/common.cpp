@@ -79,6 +79,18 @@ std::string selfPath() {
   return ec ? std::string() : p.string();
 }
 
+std::string checkedInListFile(const std::string& name) {
+  std::vector<std::filesystem::path> candidates{std::filesystem::path("tests") / name};
+  const std::filesystem::path self = selfPath();
+  if (!self.empty())
+    candidates.push_back(self.parent_path().parent_path().parent_path() / "tests" / name);
+  for (const auto& p : candidates) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(p, ec)) return p.string();
+  }
+  return "";
+}
+
 std::string sceneHash(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : text) {
@@ -131,7 +143,7 @@ Progress::~Progress() {
 }
 
 GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, int height,
-                  const std::string& driver, gl::BackendKind backendKind) {
+                  const std::string& driver, gl::BackendKind backendKind, int eglDevice) {
   GlRender out;
   if (auto refusals = scene::glRefusals(scene); !refusals.empty()) {
     out.error = "GL cannot render scene '" + scene.name + "' (target = \"reference\"):";
@@ -152,6 +164,7 @@ GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, 
   }
   gl::BackendOptions options;
   options.kind = backendKind;
+  options.eglDevice = eglDevice;
   options.driver = driver;
   options.width = prepared.width;
   options.height = prepared.height;

@@ -40,6 +40,10 @@ void selectDriver(const std::string& driver);
 
 // This program's own path (/proc/self/exe), to start child processes of it.
 std::string selfPath();
+// A list checked in under tests/ (expected_deviations.json, expected_stability.json): from the
+// current directory, else from the source tree the binary was built in (build-<x>/app/lightlab);
+// "" when neither has it.
+std::string checkedInListFile(const std::string& name);
 
 // 64-bit FNV-1a of a scene's source, hex: identifies the scene in reports.
 std::string sceneHash(const std::string& text);
@@ -68,6 +72,7 @@ class Progress {
 
 // Subcommands: each registers its options and returns the function that runs it.
 using Runner = std::function<int()>;
+Runner addReport(CLI::App& cmd);
 Runner addRender(CLI::App& app);
 Runner addTrace(CLI::App& app);
 Runner addGallery(CLI::App& app);
@@ -93,7 +98,10 @@ struct GlRender {
   int exitCode = kExitOk;  // kExitEnvironment for a context failure, kExitFailed for a GL error
   double drawSeconds = 0;  // the draw and read-back, context creation excluded
 };
+// eglDevice: with BackendKind::Egl, -1 for Mesa's surfaceless platform, else the index of an
+// EGL_EXT_platform_device device (lightlab info lists them).
 GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, int height,
-                  const std::string& driver, gl::BackendKind backend = gl::BackendKind::OSMesa);
+                  const std::string& driver, gl::BackendKind backend = gl::BackendKind::OSMesa,
+                  int eglDevice = -1);
 
 }  // namespace lightlab::app

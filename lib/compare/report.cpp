@@ -17,8 +17,14 @@ bool SceneResult::pass() const {
   return true;
 }
 
+std::size_t SceneStability::unexpectedDeviations() const {
+  std::size_t n = 0;
+  for (const auto& c : checks) n += c.verdict == "deviation" && !c.known;
+  return n;
+}
+
 bool SceneResult::explained() const {
-  if (!error.empty()) return false;
+  if (!error.empty() || stability.unexpectedDeviations() > 0) return false;
   for (const auto& l : levels)
     if (!l.comparison.pass && l.expected.empty()) return false;
   return true;
@@ -64,6 +70,55 @@ nlohmann::json toJson(const Comparison& c) {
             {"parts", parts}}}};
 }
 
+nlohmann::json toJson(const SceneStability& s) {
+  if (!s.run) return nullptr;
+  nlohmann::json cases = nlohmann::json::array();
+  std::map<std::string, int> counts;
+  for (const auto& c : s.checks) {
+    ++counts[c.verdict];
+    cases.push_back({{"case", c.name},
+                     {"family", c.family},
+                     {"what", c.what},
+                     {"verdict", c.verdict},
+                     {"why", c.why},
+                     {"worst_gl_error_over_allowance", c.worstRatio},
+                     {"known_deviation", c.known}});
+  }
+  return {{"features", s.features},
+          {"counts", counts},
+          {"unexpected_deviations", s.unexpectedDeviations()},
+          {"error", s.error},
+          {"cases", cases}};
+}
+
+namespace {
+
+// "12 ok, 2 deviation (2 known), 3 refused": the verdicts in the suite's order.
+std::string stabilityCounts(const SceneStability& s) {
+  std::ostringstream line;
+  bool first = true;
+  for (const char* v : {"ok", "deviation", "undefined", "refused"}) {
+    std::size_t n = 0, known = 0;
+    for (const auto& c : s.checks) {
+      n += c.verdict == v;
+      known += c.verdict == v && c.known;
+    }
+    if (n == 0) continue;
+    line << (first ? "" : ", ") << n << " " << v;
+    if (std::string(v) == "deviation") line << " (" << known << " known)";
+    first = false;
+  }
+  return first ? "none" : line.str();
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out.empty() ? "no optional feature" : out;
+}
+
+}  // namespace
+
 nlohmann::json toJson(const SceneResult& r) {
   nlohmann::json levels = nlohmann::json::array();
   for (const auto& l : r.levels) {
@@ -86,6 +141,7 @@ nlohmann::json toJson(const SceneResult& r) {
           {"coverage_mismatches", r.coverageMismatches},
           {"probe_spread_llvmpipe_softpipe", r.probeSpread},
           {"levels", levels},
+          {"stability", toJson(r.stability)},
           {"provenance", r.provenance.fields}};
 }
 
@@ -118,6 +174,16 @@ std::string summary(const SceneResult& r) {
         << "RGB"[m.worstChannel] << " GL " << m.worstGl << " reference " << m.worstReference;
     if (!l.expected.empty()) s << " [expected: " << l.expected << "]";
     s << "\n";
+  }
+  if (r.stability.run) {
+    s << "  stability      " << r.stability.checks.size() << " cases concern this scene ("
+      << joined(r.stability.features) << "): " << stabilityCounts(r.stability);
+    if (!r.stability.error.empty()) s << "; error: " << r.stability.error;
+    s << "\n";
+    for (const auto& c : r.stability.checks)
+      if (c.verdict == "deviation")
+        s << "    " << (c.known ? "known deviation " : "UNEXPECTED deviation ") << c.name << ": "
+          << c.why << "\n";
   }
   return s.str();
 }
@@ -283,12 +349,12 @@ std::string indexHtml(const ConformReport& r) {
   }
   h << "<table><tr><th>scene</th><th>coverage mismatches</th>";
   for (const auto& l : levels) h << "<th>" << htmlEscape(l) << "</th><th>max error</th>";
-  h << "</tr>\n";
+  h << "<th>stability cases</th></tr>\n";
   for (const auto& s : r.scenes) {
     h << "<tr><th style='text-align:left'><a href='" << htmlEscape(s.scene) << "/index.html'>"
       << htmlEscape(s.scene) << "</a></th>";
     if (!s.error.empty()) {
-      h << "<td class=fail colspan=" << 1 + 2 * levels.size() << ">" << htmlEscape(s.error)
+      h << "<td class=fail colspan=" << 2 + 2 * levels.size() << ">" << htmlEscape(s.error)
         << "</td></tr>\n";
       continue;
     }
@@ -302,6 +368,11 @@ std::string indexHtml(const ConformReport& r) {
       }
       h << verdictCell(*it) << "<td>" << number(it->comparison.interior.maxAbs) << "</td>";
     }
+    if (s.stability.run)
+      h << "<td class=" << (s.stability.unexpectedDeviations() ? "fail" : "pass") << ">"
+        << htmlEscape(stabilityCounts(s.stability)) << "</td>";
+    else
+      h << "<td>—</td>";
     h << "</tr>\n";
   }
   h << "</table>\n<h2>Provenance</h2>" << provenanceTable(r.provenance) << htmlFoot();
@@ -370,6 +441,27 @@ std::string scenePageHtml(const SceneResult& s, const Provenance& p) {
             << ": " << c.interior.ulpHistogram[b] << " · ";
       h << "</p>";
     }
+  }
+  if (s.stability.run) {
+    h << "<h2>Stability cases for this scene</h2><p>The cases of <code>lightlab stability</code> "
+         "(docs/stability.md) whose lighting needs nothing this scene lacks; the scene uses "
+      << htmlEscape(joined(s.stability.features)) << ". " << s.stability.checks.size()
+      << " cases: " << htmlEscape(stabilityCounts(s.stability)) << ".</p>";
+    if (!s.stability.error.empty())
+      h << "<p class=fail>" << htmlEscape(s.stability.error) << "</p>";
+    h << "<table><tr><th>case</th><th>family</th><th>verdict</th><th>worst GL error / "
+         "allowance</th><th>what it stresses, and what decided</th></tr>";
+    for (const auto& c : s.stability.checks) {
+      const char* cls = c.verdict == "ok" || c.verdict == "refused" ? "pass"
+                        : c.verdict == "deviation"                  ? (c.known ? "expected" : "fail")
+                                                                    : "";
+      h << "<tr><th style='text-align:left'>" << htmlEscape(c.name) << "</th><td>"
+        << htmlEscape(c.family) << "</td><td class=" << cls << ">" << htmlEscape(c.verdict)
+        << (c.verdict == "deviation" ? (c.known ? " (known)" : " (unexpected)") : "")
+        << "</td><td>" << number(c.worstRatio) << "</td><td>" << htmlEscape(c.what) << "<br><small>"
+        << htmlEscape(c.why) << "</small></td></tr>";
+    }
+    h << "</table>";
   }
   h << "<h2>Provenance</h2>" << provenanceTable(p) << htmlFoot();
   return h.str();

@@ -26,8 +26,28 @@ struct Provenance {
   std::map<std::string, std::string> fields;  // GL_RENDERER, GL_VERSION, commit, cpu, …
 };
 
+// A case of the stability suite (lightlab stability, docs/stability.md) that concerns the
+// scene: its LightingKey has every feature the case's has (a scene without spot lights gets no
+// spot case), judged on the comparison's GL driver and the reference against __float128.
+struct StabilityCheck {
+  std::string name, family, what;
+  std::string verdict;    // ok | deviation | undefined | refused
+  std::string why;        // one line: what decided the verdict
+  double worstRatio = 0;  // the largest GL error over its allowance, over the GL levels run
+  bool known = false;     // a deviation the known-deviations list explains
+};
+
+struct SceneStability {
+  bool run = false;
+  std::vector<std::string> features;  // the scene's key: "spot", "attenuated", "two-side", …
+  std::vector<StabilityCheck> checks;
+  std::string error;                     // why the checks could not run
+  std::size_t unexpectedDeviations() const;
+};
+
 struct SceneResult {
   std::string scene, title, notice, sceneHash;
+  SceneStability stability;
   std::vector<LevelResult> levels;
   std::size_t coverageMismatches = 0;
   double probeSpread = -1;  // max |llvmpipe − softpipe| over the probes; < 0: not measured
@@ -35,10 +55,11 @@ struct SceneResult {
   int exitCode = 0;         // 0 pass, 1 fail, 2/3 as DESIGN.md
   Provenance provenance;
   bool pass() const;       // every level passed
-  bool explained() const;  // every failing level is explained by a known deviation
+  bool explained() const;  // every failing level, and every stability deviation, is known
 };
 
 nlohmann::json toJson(const Comparison& c);
+nlohmann::json toJson(const SceneStability& s);  // null when the checks were not run
 nlohmann::json toJson(const SceneResult& r);
 std::string summary(const SceneResult& r);  // one line per level, PASS/FAIL, worst pixel
 
