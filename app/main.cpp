@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(name, description);
     commands.emplace_back(sub, adder(*sub));
   };
-  add("report", "every stage (gallery, conform, study, stability) and a front page", addReport);
+  add("report", "the main job: gallery, conformance, study and stability in one HTML report",
+      addReport);
   add("render", "render one image (GL or the reference) to .png (8-bit) or .exr (float)",
       addRender);
   add("trace", "print the genuine GL calls of a scene as a standalone C program (OSMesa)",
