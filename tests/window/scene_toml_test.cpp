@@ -40,11 +40,21 @@ TEST(SceneToml, GalleryRoundTrips) {
       EXPECT_TRUE(a.objects[i].front == b.objects[i].front);
       EXPECT_TRUE(a.objects[i].mesh == b.objects[i].mesh);
       EXPECT_EQ(a.objects[i].lights, b.objects[i].lights);
+      // The lecture's models (docs/models.md) survive the export too.
+      EXPECT_EQ(a.specularModelOf(i), b.specularModelOf(i));
+      EXPECT_EQ(a.objects[i].roughness, b.objects[i].roughness);
+      EXPECT_EQ(a.objects[i].refractiveIndex, b.objects[i].refractiveIndex);
     }
     for (std::size_t i = 0; i < a.lights.size(); ++i) {
       EXPECT_EQ(a.lights[i].position, b.lights[i].position);
       EXPECT_EQ(a.lights[i].spotCutoff, b.lights[i].spotCutoff);
+      EXPECT_EQ(a.attenuationModelOf(i), b.attenuationModelOf(i));
+      EXPECT_EQ(a.lights[i].spotModel, b.lights[i].spotModel);
+      if (a.attenuationModelOf(i) == scene::AttenuationModel::GL) {
+        EXPECT_EQ(a.lights[i].attenuation, b.lights[i].attenuation);
+      }
     }
+    EXPECT_TRUE(a.key() == b.key());
     EXPECT_EQ(a.camera.eye, b.camera.eye);
     EXPECT_EQ(a.render.target, b.render.target);
   }

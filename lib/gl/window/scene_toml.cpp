@@ -58,6 +58,32 @@ const char* meshName(scene::MeshKind k) {
   return "cylinder";
 }
 
+const char* specularModelName(scene::SpecularModel m) {
+  switch (m) {
+    case scene::SpecularModel::Phong:
+      return "\"phong\"";
+    case scene::SpecularModel::TorranceSparrow:
+      return "\"torrance-sparrow\"";
+    case scene::SpecularModel::Blinn:
+      break;
+  }
+  return "\"blinn\"";
+}
+
+const char* attenuationModelName(scene::AttenuationModel m) {
+  switch (m) {
+    case scene::AttenuationModel::InverseSquare:
+      return "\"inverse-square\"";
+    case scene::AttenuationModel::Clamped:
+      return "\"clamped\"";
+    case scene::AttenuationModel::Observer:
+      return "\"observer\"";
+    case scene::AttenuationModel::GL:
+      break;
+  }
+  return "\"gl\"";
+}
+
 void material(std::ostringstream& out, const char* table, const scene::Material& m) {
   out << "[" << table << "]\n";
   out << "ambient = " << array(m.ambient) << "\n";
@@ -118,6 +144,12 @@ std::string sceneToToml(const scene::Scene& s, const std::string& header) {
       << "\n";
   out << "target = " << (s.render.target == scene::Target::Reference ? "\"reference\"" : "\"gl\"")
       << "\n";
+  // The lecture's models (docs/models.md): written only when not GL's, as the loader accepts
+  // them only with target = "reference" (Warn's spot aside).
+  if (s.render.specularModel != scene::SpecularModel::Blinn)
+    out << "specular_model = " << specularModelName(s.render.specularModel) << "\n";
+  if (s.render.attenuationModel != scene::AttenuationModel::GL)
+    out << "attenuation_model = " << attenuationModelName(s.render.attenuationModel) << "\n";
 
   for (std::size_t i = 0; i < s.lights.size(); ++i) {
     const scene::Light& l = s.lights[i];
@@ -130,7 +162,13 @@ std::string sceneToToml(const scene::Scene& s, const std::string& header) {
     out << "spot_direction = " << array(l.spotDirection) << "\n";
     out << "spot_exponent = " << number(l.spotExponent) << "\n";
     out << "spot_cutoff = " << number(l.spotCutoff) << "\n";
-    out << "attenuation = " << array(l.attenuation) << "\n";
+    if (l.spotModel != scene::SpotModel::GL) out << "spot_model = \"warn\"\n";
+    if (l.attenuationModel && !l.isDirectional())
+      out << "attenuation_model = " << attenuationModelName(*l.attenuationModel) << "\n";
+    // 1/d² and 1/(d0 + d) take no coefficients: the loader refuses them there.
+    const scene::AttenuationModel used = s.attenuationModelOf(i);
+    if (used == scene::AttenuationModel::GL || used == scene::AttenuationModel::Clamped)
+      out << "attenuation = " << array(l.attenuation) << "\n";
   }
 
   for (const scene::Object& o : s.objects) {
@@ -166,6 +204,12 @@ std::string sceneToToml(const scene::Scene& s, const std::string& header) {
       for (std::size_t k = 0; k < o.lights->size(); ++k) out << (k ? ", " : "") << (*o.lights)[k];
       out << "]\n";
     }
+    if (o.specularModel) out << "specular_model = " << specularModelName(*o.specularModel) << "\n";
+    // Torrance–Sparrow's parameters; kept (unused) by the other models, as the loader does.
+    const scene::Object defaults;
+    if (o.roughness != defaults.roughness) out << "roughness = " << number(o.roughness) << "\n";
+    if (o.refractiveIndex != defaults.refractiveIndex)
+      out << "refractive_index = " << number(o.refractiveIndex) << "\n";
     material(out, "objects.material", o.front);
     if (o.back) material(out, "objects.back_material", *o.back);
   }
