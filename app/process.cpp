@@ -174,6 +174,11 @@ std::string checkMemory(const std::string& what, int width, int height, double b
   return {};
 }
 
+// Counted buffer by buffer, then checked against the peak RSS of `lightlab render ambient
+// --size 4096x4096` less that of a 16x16 render (/usr/bin/time -v, 16.8 Mpixels; docs/
+// reliability.md): GL RGBA32F 50 B/px measured (68 counted), RGBA8 31 (36); the reference in
+// float 44 (.exr) and 47 (.png), in double 60 — the counts below, with a quarter more for what
+// is not counted (the fast path's tiles and bins), lie above every measurement.
 double glBytesPerPixel(bool floatBuffer) {
   const double colour = floatBuffer ? 16.0 : 4.0;
   // llvmpipe's render target and OSMesa's buffer (copied into on glFinish), depth/stencil (4),
@@ -185,7 +190,7 @@ double glBytesPerPixel(bool floatBuffer) {
 double referenceBytesPerPixel(std::size_t sizeofT, bool rgba8) {
   // Colour in T (4 channels), depth (in T), object and triangle ids (4 + 4), facing (1), the
   // float image written (16) and its 8-bit copy (4).
-  return 4.0 * double(sizeofT) + double(sizeofT) + 9 + 16 + (rgba8 ? 4 : 0);
+  return 1.25 * (4.0 * double(sizeofT) + double(sizeofT) + 9 + 16 + (rgba8 ? 4 : 0));
 }
 
 }  // namespace lightlab::app

@@ -45,4 +45,12 @@ set(conform ${CMAKE_CURRENT_BINARY_DIR}/conform)
 browser_pages(conform ${conform} PAGES index.html ambient/index.html
               COMMAND $<TARGET_FILE:lightlab> conform ambient lambert-kd --report ${conform}
                       --size 64x64 --expected ${PROJECT_SOURCE_DIR}/tests/expected_deviations.json)
-# Once `lightlab report` exists: browser_pages(report … COMMAND lightlab report --out …).
+# The main job's report (--quick: small images, one timed run): its front page and every
+# stage's page under it.
+set(report ${CMAKE_CURRENT_BINARY_DIR}/report)
+browser_pages(report ${report}
+              PAGES index.html gallery/index.html conform/index.html conform/spot/index.html
+                    study/index.html stability/index.html
+              COMMAND $<TARGET_FILE:lightlab> report --out ${report} --quick
+                      --expected ${PROJECT_SOURCE_DIR}/tests/expected_deviations.json
+                      --stability-expected ${PROJECT_SOURCE_DIR}/tests/expected_stability.json)
