@@ -177,6 +177,7 @@ GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, 
   }
   gl::Backend& backend = *created.backend;
   out.context = backend.info();
+  out.yDown = backend.yDown();
   const auto start = std::chrono::steady_clock::now();
   gl::Driver glDriver(backend);
   // render needs no trace data (trace does): skip copying the meshes into the CallTrace.

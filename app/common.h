@@ -97,6 +97,7 @@ struct GlRender {
   std::string error;
   int exitCode = kExitOk;  // kExitEnvironment for a context failure, kExitFailed for a GL error
   double drawSeconds = 0;  // the draw and read-back, context creation excluded
+  bool yDown = true;       // gl::Backend::yDown of the context it was drawn in
 };
 // eglDevice: with BackendKind::Egl, -1 for Mesa's surfaceless platform, else the index of an
 // EGL_EXT_platform_device device (lightlab info lists them).

@@ -243,7 +243,8 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
     return out;
   }
   out.provenance = provenanceOf(glFloat.context);
-  const bool yDown = true;  // OSMesa's buffer (gl::Backend::yDown)
+  // The reference rasterizes the way GL's buffer was drawn (OSMesa's y-down buffer, or an FBO).
+  const bool yDown = glFloat.yDown;
 
   compare::Coverage coverage;
   coverage.width = prepared.width;

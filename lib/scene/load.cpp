@@ -158,22 +158,6 @@ std::vector<std::string_view> gridKeys() {
   return keys;
 }
 
-std::string_view meshName(MeshKind kind) {
-  switch (kind) {
-    case MeshKind::Sphere:
-      return "sphere";
-    case MeshKind::Torus:
-      return "torus";
-    case MeshKind::Plane:
-      return "plane";
-    case MeshKind::Cube:
-      return "cube";
-    case MeshKind::Cylinder:
-      return "cylinder";
-  }
-  return "mesh";
-}
-
 std::string_view meshKeysOf(MeshKind kind) {
   switch (kind) {
     case MeshKind::Sphere:
@@ -670,7 +654,7 @@ void Loader::read(const toml::table& root, Scene& scene) {
     }
     if (addTriangles(object)) {
       error(*objects[i], path,
-            "this " + std::string(meshName(object.mesh.kind)) + " brings the scene to " +
+            "this " + std::string(meshKindName(object.mesh.kind)) + " brings the scene to " +
                 std::to_string(triangles_) + " triangles, over the limit of " +
                 std::to_string(kMaxSceneTriangles));
     }
@@ -995,7 +979,8 @@ bool Loader::readObjectKeys(const toml::table& t, const std::string& path, Objec
     }
     if (!applies(mesh.kind, name)) {
       error(key.source().begin, child(path, name),
-            "'" + std::string(name) + "' does not apply to a " + std::string(meshName(mesh.kind)) +
+            "'" + std::string(name) + "' does not apply to a " +
+                std::string(meshKindName(mesh.kind)) +
                 " (its keys: " + std::string(meshKeysOf(mesh.kind)) + ")");
       continue;
     }
@@ -1111,7 +1096,7 @@ bool Loader::readAxis(const toml::table& grid, std::string_view key, const std::
     if (tessellation && !applies(kind, name)) {
       ok = false;
       error(k.source().begin, p,
-            "'" + std::string(name) + "' does not apply to a " + std::string(meshName(kind)) +
+            "'" + std::string(name) + "' does not apply to a " + std::string(meshKindName(kind)) +
                 " (its keys: " + std::string(meshKeysOf(kind)) + ")");
       continue;
     }

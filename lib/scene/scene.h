@@ -113,6 +113,22 @@ struct Material {
 };
 
 enum class MeshKind { Sphere, Torus, Plane, Cube, Cylinder };
+// The scene file's name of a mesh kind ("sphere", …).
+constexpr const char* meshKindName(MeshKind kind) {
+  switch (kind) {
+    case MeshKind::Sphere:
+      return "sphere";
+    case MeshKind::Torus:
+      return "torus";
+    case MeshKind::Plane:
+      return "plane";
+    case MeshKind::Cube:
+      return "cube";
+    case MeshKind::Cylinder:
+      break;
+  }
+  return "cylinder";
+}
 
 struct MeshSpec {
   MeshKind kind = MeshKind::Sphere;

@@ -42,22 +42,6 @@ std::string quoted(const std::string& text) {
   return s + "\"";
 }
 
-const char* meshName(scene::MeshKind k) {
-  switch (k) {
-    case scene::MeshKind::Sphere:
-      return "sphere";
-    case scene::MeshKind::Torus:
-      return "torus";
-    case scene::MeshKind::Plane:
-      return "plane";
-    case scene::MeshKind::Cube:
-      return "cube";
-    case scene::MeshKind::Cylinder:
-      break;
-  }
-  return "cylinder";
-}
-
 const char* specularModelName(scene::SpecularModel m) {
   switch (m) {
     case scene::SpecularModel::Phong:
@@ -174,7 +158,7 @@ std::string sceneToToml(const scene::Scene& s, const std::string& header) {
   for (const scene::Object& o : s.objects) {
     const scene::MeshSpec& m = o.mesh;
     out << "\n[[objects]]\n";
-    out << "mesh = \"" << meshName(m.kind) << "\"\n";
+    out << "mesh = \"" << scene::meshKindName(m.kind) << "\"\n";
     switch (m.kind) {
       case scene::MeshKind::Sphere:
         out << "slices = " << m.slices << "\nstacks = " << m.stacks << "\n";

@@ -180,22 +180,6 @@ struct Series {
   double mean() const { return count ? sum / count : 0.0; }
 };
 
-const char* meshName(scene::MeshKind k) {
-  switch (k) {
-    case scene::MeshKind::Sphere:
-      return "sphere";
-    case scene::MeshKind::Torus:
-      return "torus";
-    case scene::MeshKind::Plane:
-      return "plane";
-    case scene::MeshKind::Cube:
-      return "cube";
-    case scene::MeshKind::Cylinder:
-      break;
-  }
-  return "cylinder";
-}
-
 std::string exportStem(const scene::Scene& s) {
   return (s.name.empty() ? std::string("scene") : s.name) + "-edited";
 }
@@ -1066,8 +1050,9 @@ void UiSession::objectPanel() {
     const scene::Object& o = s.objects[std::size_t(k)];
     char text[96];
     const MaterialPreset* p = findPreset(o.front);
-    std::snprintf(text, sizeof text, "%d: %s at (%.1f, %.1f, %.1f)%s%s", k, meshName(o.mesh.kind),
-                  o.translate.x, o.translate.y, o.translate.z, p ? " " : "", p ? p->name : "");
+    std::snprintf(text, sizeof text, "%d: %s at (%.1f, %.1f, %.1f)%s%s", k,
+                  scene::meshKindName(o.mesh.kind), o.translate.x, o.translate.y, o.translate.z,
+                  p ? " " : "", p ? p->name : "");
     return std::string(text);
   };
   if (ImGui::BeginCombo("object", name(object_).c_str())) {
@@ -1332,7 +1317,7 @@ void UiSession::hoverTooltip(int px, int py) {
   const std::size_t object = std::size_t(out.object[i]);
   const bool back = reference_->scene.model.twoSide && out.frontFacing[i] == 0;
   ImGui::Text("object %zu (%s), triangle %d, %s face", object,
-              meshName(reference_->scene.objects[object].mesh.kind), out.triangle[i],
+              scene::meshKindName(reference_->scene.objects[object].mesh.kind), out.triangle[i],
               out.frontFacing[i] ? "front" : "back");
   if (out.eyePosition.size() <= i) {
     ImGui::EndTooltip();
