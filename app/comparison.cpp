@@ -1,5 +1,7 @@
 #include "comparison.h"
 
+#include "process.h"
+
 #include "common.h"
 #include "compare/heatmap.h"
 #include "compare/policy.h"
@@ -228,6 +230,15 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
   }
   const compare::EquationProfile profile = compare::profileOf(sceneIn);
   const scene::PreparedScene prepared = scene::prepare(sceneIn, options.width, options.height);
+  // Measured: `lightlab compare watt-kd-ks --size 4096x4096` peaks at 3.59 GB in this process
+  // (214 bytes a pixel, every level; docs/performance.md, target 5); 240 leaves headroom.
+  if (std::string memory =
+          checkMemory("compare (every level)", prepared.width, prepared.height, 240.0);
+      !memory.empty()) {
+    out.error = memory;
+    out.exitCode = kExitBadInput;
+    return out;
+  }
   const fs::path dir = fs::path(options.outDir) / sceneIn.name;
 
   // GL, float buffer cleared to −1 (coverage), and RGBA8.
@@ -265,6 +276,11 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
   if (phong) ro.shade = scene::Shade::Smooth;
   const bool probes = wants(options, "probe");
   ro.keepSurface = probes && !phong;  // a phong scene's probes need the Phong surface (below)
+  // Only the buffers read below (docs/performance.md, target 5: at 4096² each float RGBA
+  // buffer is 256 MiB): the image, the coverage (object), and for the probes the facing and
+  // the surface; not the colour in T, the triangle ids or the depth.
+  ro.buffers = reference::RenderBuffers::imageAndCoverage();
+  ro.buffers.frontFacing = ro.buffers.surface = ro.keepSurface;
   t0 = Clock::now();
   reference::RenderOutput<float> ref = reference::render<float>(sceneIn, prepared, ro);
   const double refFloatSeconds = since(t0);
@@ -313,6 +329,8 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
     }
     reference::RenderOptions ro8 = ro;
     ro8.rgba8 = true;
+    ro8.keepSurface = false;  // the image alone: the probes use the float render's surface
+    ro8.buffers = reference::RenderBuffers::imageAndCoverage();
     t0 = Clock::now();
     reference::RenderOutput<float> ref8 = reference::render<float>(sceneIn, prepared, ro8);
     const double ref8Seconds = since(t0);
@@ -400,10 +418,16 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
       reference::RenderOptions rp = ro;
       rp.shade = scene::Shade::Phong;
       rp.keepSurface = true;
+      rp.buffers.frontFacing = rp.buffers.surface = true;
       phongSurface = reference::render<float>(sceneIn, prepared, rp);
       surface = &phongSurface;
     }
     const Probes p = makeProbes(sceneIn, *surface, classes);
+    // The surface is in the probes now: its buffers go before GL draws them.
+    phongSurface = {};
+    ref.eyePosition = {};
+    ref.eyeNormal = {};
+    ref.frontFacing = {};
     t0 = Clock::now();
     const std::vector<glm::vec4> refAt = referenceAtProbes(sceneIn, prepared, p);
     const double refSeconds = since(t0);

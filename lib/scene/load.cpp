@@ -1308,7 +1308,7 @@ LoadResult parseScene(std::string_view text, const std::string& fileName) {
     root = toml::parse(text, std::string_view(fileName));
   } catch (const toml::parse_error& e) {
     std::string message(e.description());
-    // TEAM.md's first grid form (rows = N beside [grids.rows]) is not valid TOML: say what is.
+    // A grid form once proposed (rows = N beside [grids.rows]) is not valid TOML: say what is.
     for (std::string_view axis : {"rows", "columns"}) {
       if (message.find("existing integer 'grids." + std::string(axis) + "' as table") !=
           std::string::npos) {

@@ -101,10 +101,12 @@ inline std::size_t triangleCount(const scene::PreparedScene& p) {
 }
 
 // llvmpipe drawing one frame of a prepared scene into an RGBA32F OSMesa buffer, as `compare`
-// does (gl::Driver with its default options), then read back into a buffer kept between frames.
+// and `render` do (app/common.cpp renderGl: gl::DrawOptions{false}, no trace data: copying the
+// meshes into the CallTrace is `trace`'s cost, not a frame's), then read back into a buffer
+// kept between frames.
 class GlFrame {
  public:
-  GlFrame(const scene::Scene& scene, const scene::PreparedScene& prepared, bool traceData = true)
+  GlFrame(const scene::Scene& scene, const scene::PreparedScene& prepared, bool traceData = false)
       : scene_(scene), prepared_(prepared) {
     gl::BackendOptions o;
     o.width = prepared.width;

@@ -2,10 +2,12 @@
 //   Process/compare_peak_memory   `compare watt-kd-ks --size 4096x4096`: the child's peak
 //                                 resident set (wait4's ru_maxrss), against 6 float RGBA images
 //                                 of 4096² (6 · 256 MiB = 1.5 GiB, about 1.6 GB)
-//   Process/render_vs_trace/png   `lightlab render watt-kd-ks -o x.png` against the compiled
-//                                 `lightlab trace watt-kd-ks --rgba8` program, interleaved
+//   Process/render_vs_trace/png   `lightlab render watt-kd-ks --size 1024x1024 -o x.png`
+//                                 against the compiled `lightlab trace watt-kd-ks --size
+//                                 1024x1024 --rgba8` program, interleaved
 //   Process/render_vs_trace/exr   `render -o x.exr` against the float trace program
-//   Process/conform               `lightlab conform` over the whole gallery, once
+//   Process/conform               `lightlab conform --expected tests/expected_deviations.json`
+//                                 over the whole gallery, once
 // Wall-clock seconds of each child, start to exit.
 #include "bench_common.h"
 
@@ -88,7 +90,9 @@ void comparePeakMemory(benchmark::State& state) {
 void renderVsTrace(benchmark::State& state, bool png) {
   const fs::path dir = workDir();
   const fs::path source = dir / "trace.c", program = dir / "trace";
-  std::vector<std::string> trace = {kLightlab, "trace", "watt-kd-ks", "-o", source.string()};
+  // Issue 5's size, on both sides (the scene's own is 512²).
+  std::vector<std::string> trace = {kLightlab, "trace", "watt-kd-ks", "--size", "1024x1024",
+                                    "-o", source.string()};
   if (png) trace.push_back("--rgba8");
   if (run(trace).exitCode != 0 ||
       run({"cc", "-O2", source.string(), "-o", program.string(), "-lOSMesa", "-lm"}).exitCode != 0) {
@@ -99,7 +103,7 @@ void renderVsTrace(benchmark::State& state, bool png) {
   const std::string image = (dir / (png ? "x.png" : "x.exr")).string();
   double render = 0, compiled = 0;
   for (auto _ : state) {
-    const Child a = run({kLightlab, "render", "watt-kd-ks", "-o", image});
+    const Child a = run({kLightlab, "render", "watt-kd-ks", "--size", "1024x1024", "-o", image});
     const Child b = png ? run({program.string(), (dir / "x.ppm").string()})
                         : run({program.string(), (dir / "x.ppm").string(),
                                (dir / "x.pfm").string()});
@@ -122,7 +126,8 @@ void conform(benchmark::State& state) {
   const fs::path dir = workDir();
   Child c;
   for (auto _ : state) {
-    c = run({kLightlab, "conform", "--report", (dir / "conform").string()});
+    c = run({kLightlab, "conform", "--report", (dir / "conform").string(), "--expected",
+             LIGHTLAB_SOURCE_DIR "/tests/expected_deviations.json"});
     state.SetIterationTime(c.seconds);
   }
   fs::remove_all(dir);

@@ -2,6 +2,7 @@
 // after frame interleaved (GL, reference, GL, reference…), so that a machine shared with other
 // work slows both alike; the counters give each side's mean and the ratio reference / GL.
 //   Pair/<scene>/<size>         every GL-drawable gallery scene at 256², 1024², 2048²
+//   Reference/watt-kd-ks/<size> the fast path alone (to profile it), 256² and 1024²
 //   Path/<scene>/<size>         the fast path against the scalar path (both the reference)
 //   Scaling/triangles/<n>       4×4 sphere grid at 1024², 2 thousand to 2 million triangles
 //   Scaling/pixels/<side>       watt-kd-ks (147,456 triangles) at 256² to 4096²
@@ -79,6 +80,30 @@ void pair(benchmark::State& state, const scene::Scene& scene, int size, bool fas
   state.counters["gl_ns_per_triangle"] = 1e9 * s.first / s.frames / triangles;
 }
 
+// The reference's fast path alone, frame after frame (for profiling it without llvmpipe:
+// perf record ./lightlab_render_bench --benchmark_filter=Reference/watt-kd-ks/1024).
+void referenceOnly(benchmark::State& state, const scene::Scene& scene, int size) {
+  const scene::PreparedScene prepared = scene::prepare(scene, size, size);
+  reference::RenderOptions options;
+  options.buffers = reference::RenderBuffers::imageAndCoverage();
+  reference::RenderOutput<float> out;
+  reference::renderInto<float>(scene, prepared, options, out);
+  if (!out.error.empty()) {
+    state.SkipWithError(out.error.c_str());
+    return;
+  }
+  double cpu = 0;
+  for (auto _ : state) {
+    const double c0 = cpuNow(), t0 = now();
+    reference::renderInto<float>(scene, prepared, options, out);
+    const double t1 = now();
+    cpu += cpuNow() - c0;
+    benchmark::DoNotOptimize(out.color.pixels.data());
+    state.SetIterationTime(t1 - t0);
+  }
+  state.counters["reference_cpu_ms"] = 1e3 * cpu / double(state.iterations());
+}
+
 // The scalar path (first) against the fast path (second).
 void paths(benchmark::State& state, const scene::Scene& scene, int size) {
   const scene::PreparedScene prepared = scene::prepare(scene, size, size);
@@ -118,6 +143,14 @@ void registerAll() {
           ->Unit(benchmark::kMillisecond)
           ->MinTime(1.0);
     }
+  }
+  for (int size : {256, 1024}) {
+    const scene::Scene& s = galleryScene("watt-kd-ks");
+    benchmark::RegisterBenchmark(("Reference/watt-kd-ks/" + std::to_string(size)).c_str(),
+                                 [&s, size](benchmark::State& st) { referenceOnly(st, s, size); })
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(1.0);
   }
   for (const char* name : {"watt-kd-ks", "shading-phong", "spot", "eight-lights"}) {
     const scene::Scene& s = galleryScene(name);
