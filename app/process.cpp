@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -28,6 +29,8 @@ Place gPlaces[kMaxPlaces];
 int gPlaceCount = 0;
 char gMarker[32];  // ".tmp<pid>": atomic_file.h's temporaries carry it, followed by '.' or end
 std::size_t gMarkerLength = 0;
+char gProbePrefix[48];  // "lightlab-probes-<pid>-": comparison.cpp's probe files in TMPDIR
+std::size_t gProbePrefixLength = 0;
 
 void addPlace(const std::string& path, int depth) {
   if (path.empty() || path.size() >= std::size_t(kPathBytes) || gPlaceCount == kMaxPlaces) return;
@@ -44,6 +47,7 @@ void addPlace(const std::string& path, int depth) {
 
 // Async-signal-safe: no allocation, only system calls (getdents64, openat, unlinkat, close).
 bool isOurTemporary(const char* name) {
+  if (std::strncmp(name, gProbePrefix, gProbePrefixLength) == 0) return true;
   if (name[0] != '.') return false;
   for (const char* p = name; *p; ++p) {
     if (std::strncmp(p, gMarker, gMarkerLength) == 0 &&
@@ -121,7 +125,12 @@ std::uint64_t meminfo(const char* key) {
 void installSignalCleanup(int argc, char** argv) {
   std::snprintf(gMarker, sizeof gMarker, ".tmp%ld", static_cast<long>(::getpid()));
   gMarkerLength = std::strlen(gMarker);
+  std::snprintf(gProbePrefix, sizeof gProbePrefix, "lightlab-probes-%ld-",
+                static_cast<long>(::getpid()));
+  gProbePrefixLength = std::strlen(gProbePrefix);
   addPlace(".", 0);
+  const char* tmp = std::getenv("TMPDIR");
+  addPlace(tmp && *tmp ? tmp : "/tmp", 0);
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg.starts_with("--") && arg.find('=') != std::string::npos)
