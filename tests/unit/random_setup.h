@@ -1,5 +1,6 @@
 // Seeded random lighting setups for the property tests of the reference (reference_random_test,
-// reference_bound_test): lights of every kind (directional, positional, spot, attenuated),
+// reference_bound_test; reference_fast_test and reference_models_test draw with its Random):
+// lights of every kind (directional, positional, spot, attenuated),
 // materials, colours now and then outside [0, 1] (GL accepts any), and the light-model flags,
 // drawn from std::mt19937 so that a seed gives the same setups on every machine.
 #pragma once
@@ -26,6 +27,7 @@ class Random {
       if (len > 0.1 && len <= 1.0) return glm::vec3(v / len);
     }
   }
+  glm::vec4 color() { return color(0.0f, 1.0f); }
   glm::vec4 color(float lo, float hi) {
     // Mostly in [lo, hi]; now and then outside [0, 1] (GL accepts any light or material colour).
     const bool wild = chance(0.1);

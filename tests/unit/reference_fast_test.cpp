@@ -11,6 +11,8 @@
 #include "scene/load.h"
 #include "scene/prepared.h"
 
+#include "random_setup.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -55,8 +57,13 @@ void expectIdentical(const RenderOutput<T>& a, const RenderOutput<T>& b, const s
   ASSERT_EQ(a.height, b.height) << what;
   auto where = [&](std::size_t pixel) {
     if (pixel == std::size_t(-1)) return std::string("none");
-    return "(" + std::to_string(pixel % std::size_t(a.width)) + ", " +
-           std::to_string(pixel / std::size_t(a.width)) + ")";
+    // Appended piecewise: GCC 12 warns falsely on "(" + std::string (PR105329).
+    std::string at = "(";
+    at += std::to_string(pixel % std::size_t(a.width));
+    at += ", ";
+    at += std::to_string(pixel / std::size_t(a.width));
+    at += ")";
+    return at;
   };
   EXPECT_EQ(firstDifference<float>(a.color.pixels, b.color.pixels), std::size_t(-1))
       << what << ": image, first at value " << firstDifference<float>(a.color.pixels, b.color.pixels);
@@ -330,29 +337,9 @@ TEST(FastPath, BuffersCanBeLeftOut) {
 
 // --- The batch lighting over random setups (as reference_random_test.cpp draws them).
 
-class Random {
- public:
-  explicit Random(std::uint32_t seed) : g_(seed) {}
-  float uniform(float a, float b) { return std::uniform_real_distribution<float>(a, b)(g_); }
-  bool chance(double p) { return std::bernoulli_distribution(p)(g_); }
-  int integer(int a, int b) { return std::uniform_int_distribution<int>(a, b)(g_); }
-  glm::vec3 unit() {
-    for (;;) {
-      const glm::vec3 v(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-      const float len = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
-      if (len > 0.1f && len <= 1.0f) return v / len;
-    }
-  }
-  glm::vec4 color() {
-    auto c = [&] { return chance(0.1) ? uniform(-0.2f, 1.3f) : uniform(0.0f, 1.0f); };
-    return glm::vec4(c(), c(), c(), uniform(0.0f, 1.0f));
-  }
+using test_support::Random;
 
- private:
-  std::mt19937 g_;
-};
-
-LightingSetup<float> randomSetup(Random& r) {
+LightingSetup<float> randomBatchSetup(Random& r) {
   LightingSetup<float> s;
   s.key.localViewer = r.chance(0.5);
   s.key.twoSide = r.chance(0.5);
@@ -399,7 +386,7 @@ TEST(BatchLighting, IsLightingShadeBitForBitOverRandomSetups) {
   constexpr std::size_t kPoints = 37;  // not a multiple of 8: the last lanes are partial
   std::size_t channels = 0;
   for (int k = 0; k < kSetups; ++k) {
-    const LightingSetup<float> setup = randomSetup(r);
+    const LightingSetup<float> setup = randomBatchSetup(r);
     const Lighting<float> lighting(setup);
     std::vector<float> px(kPoints), py(kPoints), pz(kPoints), pw(kPoints), nx(kPoints),
         ny(kPoints), nz(kPoints);

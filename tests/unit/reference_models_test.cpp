@@ -8,6 +8,8 @@
 #include "scene/load.h"
 #include "scene/prepared.h"
 
+#include "random_setup.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -207,24 +209,7 @@ TEST(ReferenceModels, WarnIsCosineToTheConcentration) {
 
 // --- With GL's models, GL's equation bit for bit --------------------------------------------
 
-class Random {
- public:
-  explicit Random(std::uint32_t seed) : g_(seed) {}
-  float uniform(float a, float b) { return std::uniform_real_distribution<float>(a, b)(g_); }
-  bool chance(double p) { return std::bernoulli_distribution(p)(g_); }
-  int integer(int a, int b) { return std::uniform_int_distribution<int>(a, b)(g_); }
-  glm::vec3 unit() {
-    for (;;) {
-      const glm::vec3 v(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-      const float len = std::sqrt(glm::dot(v, v));
-      if (len > 0.1f && len <= 1.0f) return v / len;
-    }
-  }
-  glm::vec4 color() { return {uniform(0, 1), uniform(0, 1), uniform(0, 1), uniform(0, 1)}; }
-
- private:
-  std::mt19937 g_;
-};
+using test_support::Random;
 
 template <class T>
 glm::vec<4, T> widen4(const glm::vec4& c) {
