@@ -67,3 +67,19 @@ foreach(scene intro-terms material-presets watt-kd-ks)
       LABELS "window;timing" PASS_REGULAR_EXPRESSION "\"gl_errors\":\\[\\]")
   endforeach()
 endforeach()
+
+if(LIGHTLAB_SANITIZE)
+  # Mesa's GLX dlopens its DRI driver and unloads it at exit: blocks only that library's
+  # globals still pointed to then look leaked to LeakSanitizer, from an "<unknown module>" that
+  # no suppression can name (measured: 56–168-byte blocks in every window test). Preloaded, the
+  # driver stays mapped to the end and those blocks stay reachable; nothing is suppressed, so
+  # lightlab's own allocations stay fully checked.
+  find_file(LIGHTLAB_DRI_SWRAST swrast_dri.so
+            PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri /usr/lib/dri NO_DEFAULT_PATH)
+  if(LIGHTLAB_DRI_SWRAST)
+    get_property(window_tests DIRECTORY PROPERTY TESTS)
+    set_property(TEST ${window_tests} APPEND PROPERTY ENVIRONMENT_MODIFICATION
+                 "LD_PRELOAD=set:${LIGHTLAB_DRI_SWRAST}"
+                 "ASAN_OPTIONS=string_append::verify_asan_link_order=0")
+  endif()
+endif()
