@@ -73,8 +73,13 @@ LL_INLINE unsigned movemask8(const I8& m) {
 #if LIGHTLAB_FAST_AVX2
   return unsigned(_mm256_movemask_ps(reinterpret_cast<__m256>(m)));
 #else
+  // Through an array, not m[l]: GCC 12 with -fsanitize=undefined miscompiles a variable index
+  // into a vector here (it warns "'l' may be used uninitialized", and the mask came out wrong:
+  // FastPath.SameBitsForAnyThreadCountAndEitherKernelBuild failed in the sanitized build only).
+  std::int32_t lanes[8];
+  __builtin_memcpy(lanes, &m, sizeof lanes);
   unsigned bits = 0;
-  for (int l = 0; l < 8; ++l) bits |= (m[l] != 0 ? 1u : 0u) << l;
+  for (int l = 0; l < 8; ++l) bits |= (lanes[l] != 0 ? 1u : 0u) << l;
   return bits;
 #endif
 }
