@@ -1,8 +1,8 @@
 // lightlab compare SCENE --out DIR: GL against the reference at every level; images,
 // heatmaps, class masks, JSON; an idiff-like summary on stdout.
 #include "common.h"
-#include "scene_stability.h"
 #include "comparison.h"
+#include "scene_stability.h"
 
 #include "image/atomic_file.h"
 

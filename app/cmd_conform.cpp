@@ -1,8 +1,8 @@
 // lightlab conform [SCENE…] --report DIR: compare over the gallery (default) or the given
 // scenes; a self-contained HTML report and the same in JSON.
 #include "common.h"
-#include "scene_stability.h"
 #include "comparison.h"
+#include "scene_stability.h"
 
 #include "builtin_scenes.h"
 #include "image/atomic_file.h"
@@ -99,8 +99,9 @@ int runConform(const ConformArgs& a) {
   selectDriver(a.driver);
   Progress progress("conform", scenes.size());
   SceneStabilityChecks stabilityChecks(
-      a.noStability ? "" : (a.stabilityExpected.empty() ? defaultStabilityExpectedFile()
-                                                         : a.stabilityExpected));
+      a.noStability
+          ? ""
+          : (a.stabilityExpected.empty() ? defaultStabilityExpectedFile() : a.stabilityExpected));
   for (const auto& [s, text] : scenes) {
     progress.step(s.name);
     compare::SceneResult r = compareScene(s, o);

@@ -90,7 +90,7 @@ int runInfo(const InfoArgs& a) {
   std::cout << "\n";
   for (const auto& d : egl.devices) {
     std::cout << "    " << d.index << ": "
-              << (d.software ? "software (EGL_MESA_device_software)"
+              << (d.software            ? "software (EGL_MESA_device_software)"
                   : d.drmDevice.empty() ? "no DRM device file"
                                         : d.drmDevice)
               << (d.extensions.empty() ? "" : " — " + d.extensions) << "\n";

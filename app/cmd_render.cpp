@@ -25,9 +25,8 @@ template <class T>
 int renderReference(const scene::Scene& scene, const RenderArgs& a, int width, int height, bool png,
                     const std::string& hash) {
   const scene::PreparedScene prepared = scene::prepare(scene, width, height);
-  if (std::string memory = checkMemory("the reference render (" + a.precision + ")",
-                                       prepared.width, prepared.height,
-                                       referenceBytesPerPixel(sizeof(T), png));
+  if (std::string memory = checkMemory("the reference render (" + a.precision + ")", prepared.width,
+                                       prepared.height, referenceBytesPerPixel(sizeof(T), png));
       !memory.empty()) {
     std::cerr << "lightlab render: error: " << memory << "\n";
     return kExitBadInput;
@@ -83,10 +82,9 @@ int runRender(const RenderArgs& a) {
     return renderReference<float>(*scene, a, width, height, png, hash);
   }
   selectDriver(a.driver);
-  GlRender r =
-      renderGl(*scene, png ? gl::PixelFormat::RGBA8 : gl::PixelFormat::RGBA32F, width, height,
-               a.driver, a.backend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa,
-               a.eglDevice);
+  GlRender r = renderGl(
+      *scene, png ? gl::PixelFormat::RGBA8 : gl::PixelFormat::RGBA32F, width, height, a.driver,
+      a.backend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa, a.eglDevice);
   if (!r.error.empty()) {
     std::cerr << "lightlab render: error: " << r.error << "\n";
     return r.exitCode;

@@ -221,7 +221,6 @@ bool readFile(const std::string& path, std::string& text) {
   return true;
 }
 
-
 std::string channelName(int k) {
   static const char* names[] = {"red", "green", "blue", "alpha"};
   return k >= 0 && k < 4 ? names[k] : "colour";

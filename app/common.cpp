@@ -153,10 +153,9 @@ GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, 
   }
   const scene::PreparedScene prepared = scene::prepare(scene, width, height);
   const bool floatBuffer = format == gl::PixelFormat::RGBA32F;
-  if (std::string memory = checkMemory(std::string("a GL render (") +
-                                           (floatBuffer ? "RGBA32F" : "RGBA8") + ")",
-                                       prepared.width, prepared.height,
-                                       glBytesPerPixel(floatBuffer));
+  if (std::string memory =
+          checkMemory(std::string("a GL render (") + (floatBuffer ? "RGBA32F" : "RGBA8") + ")",
+                      prepared.width, prepared.height, glBytesPerPixel(floatBuffer));
       !memory.empty()) {
     out.error = memory;
     out.exitCode = kExitBadInput;

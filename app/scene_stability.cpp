@@ -15,9 +15,7 @@ namespace lightlab::app {
 
 namespace fs = std::filesystem;
 
-std::string defaultStabilityExpectedFile() {
-  return checkedInListFile("expected_stability.json");
-}
+std::string defaultStabilityExpectedFile() { return checkedInListFile("expected_stability.json"); }
 
 SceneStabilityChecks::SceneStabilityChecks(std::string expectedFile)
     : expectedFile_(std::move(expectedFile)) {}

@@ -453,12 +453,12 @@ std::string scenePageHtml(const SceneResult& s, const Provenance& p) {
          "allowance</th><th>what it stresses, and what decided</th></tr>";
     for (const auto& c : s.stability.checks) {
       const char* cls = c.verdict == "ok" || c.verdict == "refused" ? "pass"
-                        : c.verdict == "deviation"                  ? (c.known ? "expected" : "fail")
-                                                                    : "";
+                        : c.verdict == "deviation" ? (c.known ? "expected" : "fail")
+                                                   : "";
       h << "<tr><th style='text-align:left'>" << htmlEscape(c.name) << "</th><td>"
         << htmlEscape(c.family) << "</td><td class=" << cls << ">" << htmlEscape(c.verdict)
-        << (c.verdict == "deviation" ? (c.known ? " (known)" : " (unexpected)") : "")
-        << "</td><td>" << number(c.worstRatio) << "</td><td>" << htmlEscape(c.what) << "<br><small>"
+        << (c.verdict == "deviation" ? (c.known ? " (known)" : " (unexpected)") : "") << "</td><td>"
+        << number(c.worstRatio) << "</td><td>" << htmlEscape(c.what) << "<br><small>"
         << htmlEscape(c.why) << "</small></td></tr>";
     }
     h << "</table>";

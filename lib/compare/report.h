@@ -41,7 +41,7 @@ struct SceneStability {
   bool run = false;
   std::vector<std::string> features;  // the scene's key: "spot", "attenuated", "two-side", …
   std::vector<StabilityCheck> checks;
-  std::string error;                     // why the checks could not run
+  std::string error;  // why the checks could not run
   std::size_t unexpectedDeviations() const;
 };
 

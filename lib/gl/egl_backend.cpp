@@ -194,8 +194,7 @@ class EglBackend final : public Backend {
   std::string readPixels(float* rgba) const override {
     if (format_ == PixelFormat::RGBA8) {
       std::vector<unsigned char> bytes(pixelCount() * 4);
-      if (std::string error = read(GL_UNSIGNED_BYTE, bytes.data(), 1); !error.empty())
-        return error;
+      if (std::string error = read(GL_UNSIGNED_BYTE, bytes.data(), 1); !error.empty()) return error;
       bytesToFloats(bytes.data(), rgba, bytes.size());  // as OSMesa's backend does
       return {};
     }
