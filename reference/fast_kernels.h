@@ -134,9 +134,9 @@ template <class T>
 struct TileOutput {
   int width = 0, height = 0;
   bool yDown = true, rgba8 = false;
-  float* color = nullptr;         // RGBA float, row 0 at the top
+  float* color = nullptr;          // RGBA float, row 0 at the top
   std::uint8_t* color8 = nullptr;  // rgba8
-  T* colorT = nullptr;            // 4 per pixel
+  T* colorT = nullptr;             // 4 per pixel
   std::int32_t* object = nullptr;
   std::int32_t* triangle = nullptr;
   std::uint8_t* frontFacing = nullptr;
@@ -150,7 +150,7 @@ using WriteTileFn = void (*)(const Tile<T>& tile, const TileOutput<T>& out);
 template <class T>
 struct Kernels {
   TransformFn<T> transform = nullptr;
-  RasterFn<T> raster = nullptr;
+  RasterFn<T> (*rasterFor)(const RasterConfig& config) = nullptr;  // the frame's rasterizer
   WriteTileFn<T> writeTile = nullptr;
   LightFn light = nullptr;  // float only (T = float), else null
   bool vectorized = false;  // the AVX2 + FMA build

@@ -26,6 +26,16 @@ LL_INLINE F8 load8(const float* p) {
   return v;
 }
 LL_INLINE void store8(float* p, const F8& v) { __builtin_memcpy(p, &v, sizeof v); }
+// p[0…3] in lanes 0…3, zeros above. Not a 32-byte zero store then a 16-byte memcpy over it: the
+// 32-byte reload of that stack slot cannot be forwarded from the two stores and stalled (17 % of
+// rasterTriangle's samples, perf annotate, watt-kd-ks 1024²).
+LL_INLINE F8 load4(const float* p) {
+#if LIGHTLAB_FAST_AVX2
+  return _mm256_zextps128_ps256(_mm_loadu_ps(p));
+#else
+  return F8{p[0], p[1], p[2], p[3], 0.0f, 0.0f, 0.0f, 0.0f};
+#endif
+}
 
 LL_INLINE F8 sqrt8(const F8& x) {  // IEEE square root, lane by lane
 #if LIGHTLAB_FAST_AVX2
@@ -55,7 +65,7 @@ LL_INLINE F8 clampUnit8(const F8& x) {  // ScalarOps::clampUnit: x > 0 ? (x < 1 
 }
 // dotGpu: ((z·z' + y·y') + x·x').
 LL_INLINE F8 dot8(const F8& ax, const F8& ay, const F8& az, const F8& bx, const F8& by,
-                   const F8& bz) {
+                  const F8& bz) {
   return (az * bz + ay * by) + ax * bx;
 }
 
@@ -138,12 +148,10 @@ void transformFloat(const VertexStage<float>& stage, const float* positions, con
       const F8 wz = fma8(cz * invW, splat(s[2]), splat(t[2]));
       // clipMask: x > w, 0 > x + w, y > w, 0 > y + w, 0 > z + w, z > w.
       const F8 zero{};
-      const U8 mask = (reinterpret_cast<U8>(cx > cw) & 1u) |
-                      (reinterpret_cast<U8>(zero > cx + cw) & 2u) |
-                      (reinterpret_cast<U8>(cy > cw) & 4u) |
-                      (reinterpret_cast<U8>(zero > cy + cw) & 8u) |
-                      (reinterpret_cast<U8>(zero > cz + cw) & 16u) |
-                      (reinterpret_cast<U8>(cz > cw) & 32u);
+      const U8 mask =
+          (reinterpret_cast<U8>(cx > cw) & 1u) | (reinterpret_cast<U8>(zero > cx + cw) & 2u) |
+          (reinterpret_cast<U8>(cy > cw) & 4u) | (reinterpret_cast<U8>(zero > cy + cw) & 8u) |
+          (reinterpret_cast<U8>(zero > cz + cw) & 16u) | (reinterpret_cast<U8>(cz > cw) & 32u);
       std::int32_t sx[8], sy[8];
       snap8(wx, sx, lanes);
       snap8(wy, sy, lanes);
@@ -250,9 +258,9 @@ void lightKernel(const BatchLight& light, const BatchSide& side, int s, const La
       // distanceAttenuation: 1/((k2·d² + k1·d) + k0·(rsq·d)), d = sqrt(VP·VP).
       const F8 d = sqrt8(distanceSquared);
       const F8 rd = rsq * d;
-      const F8 distance = splat(1.0f) / ((splat(light.k[2]) * distanceSquared +
-                                          splat(light.k[1]) * d) +
-                                         splat(light.k[0]) * rd);
+      const F8 distance =
+          splat(1.0f) /
+          ((splat(light.k[2]) * distanceSquared + splat(light.k[1]) * d) + splat(light.k[0]) * rd);
       if constexpr (kSpot)
         att = distance * spot;
       else
@@ -296,8 +304,7 @@ void lightKernel(const BatchLight& light, const BatchSide& side, int s, const La
     }
     // f_i·(n ⊙ ĥ)^s: ifPositive(n·VP, pow(max(n·ĥ, 0), s)).
     const I8 lit = nDotVP > F8{};
-    F8 power = powWhere(lit, maxZero8(dot8(v.nx, v.ny, v.nz, hx, hy, hz)), side.shininess,
-                        v.lanes);
+    F8 power = powWhere(lit, maxZero8(dot8(v.nx, v.ny, v.nz, hx, hy, hz)), side.shininess, v.lanes);
     if constexpr (kFactor) power = power * att;
     const float* specularProduct = light.specular[s];
     for (int c = 0; c < 3; ++c) spec[c] = power * splat(specularProduct[c]) + spec[c];
@@ -482,7 +489,7 @@ template <class T>
 struct Planes {
   PlaneT<float> z;
   PlaneT<T> w;
-  F8 c0, cdx, cdy;  // T = float: the colour planes side by side (primary rgba, secondary rgba)
+  F8 c0, cdx, cdy;     // T = float: the colour planes side by side (primary rgba, secondary rgba)
   PlaneT<T> color[8];  // other T
   PlaneT<T> surface[6];
   T flat[4];
@@ -492,9 +499,10 @@ struct Planes {
 // (bx0 + j, by0 + y). Depth test, then what the fragment writes, shading known at compile time:
 // Mode 0 flat, 1 smooth, 2 none (Phong: lit after the tile's triangles).
 template <class T, int Mode, bool Separate, bool UnitW, bool KeepSurface>
-std::size_t shadePixels(const RasterConfig& cfg, const Planes<T>& p, const std::uint64_t* coverage,
-                        int rows, int bx0, int by0, Tile<T>& tile, std::int32_t object,
-                        std::int32_t meshTriangle, bool front) {
+LL_INLINE std::size_t shadePixels(const RasterConfig& cfg, const Planes<T>& p,
+                                  const std::uint64_t* coverage, int rows, int bx0, int by0,
+                                  Tile<T>& tile, std::int32_t object, std::int32_t meshTriangle,
+                                  bool front) {
   std::size_t fragments = 0;
   const bool depthTest = cfg.depthTest, writeTriangle = cfg.writeTriangle;
   const bool writeFacing = cfg.writeFacing;
@@ -563,20 +571,11 @@ std::size_t shadePixels(const RasterConfig& cfg, const Planes<T>& p, const std::
   return fragments;
 }
 
-template <class T>
-using ShadeFn = std::size_t (*)(const RasterConfig&, const Planes<T>&, const std::uint64_t*, int,
-                                int, int, Tile<T>&, std::int32_t, std::int32_t, bool);
-
-template <class T, int Mode, bool Separate>
-ShadeFn<T> pickShade(bool unitW, bool keepSurface) {
-  if (keepSurface)
-    return unitW ? &shadePixels<T, Mode, Separate, true, true>
-                 : &shadePixels<T, Mode, Separate, false, true>;
-  return unitW ? &shadePixels<T, Mode, Separate, true, false>
-               : &shadePixels<T, Mode, Separate, false, false>;
-}
-
-template <class T>
+// Mode (0 flat, 1 smooth, 2 none), Separate and KeepSurface are the frame's (RasterConfig's
+// flat/smooth, separate, keepSurface), fixed at compile time so that the shading is inlined
+// with the triangle's planes in registers: a call through a pointer chosen per triangle, with
+// the planes passed in memory, cost more than the shading of a small triangle's few pixels.
+template <class T, int Mode, bool Separate, bool KeepSurface>
 std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, Tile<T>& tile) {
   // snapTriangle, setupTriangle: area in fixed point, turned when negative (v0 ↔ v1).
   std::int64_t X[3] = {tri.v[0].window->sx, tri.v[1].window->sx, tri.v[2].window->sx};
@@ -665,8 +664,7 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
       for (int i = 0; i < 3; ++i) e[i] = start[i] - std::int32_t(stepX[i] * (8 * g));
       const unsigned valid = columns - 8 * g < 8 ? (1u << (columns - 8 * g)) - 1u : 0xFFu;
       for (int y = 0; y < rows; ++y) {
-        const std::uint64_t bits =
-            movemask8((e[0] > zero) & (e[1] > zero) & (e[2] > zero)) & valid;
+        const std::uint64_t bits = movemask8((e[0] > zero) & (e[1] > zero) & (e[2] > zero)) & valid;
         e[0] += rowStep[0];
         e[1] += rowStep[1];
         e[2] += rowStep[2];
@@ -700,7 +698,7 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
   const WindowPoint& w2 = *v2.window;
   const int side = cfg.twoSide && !front ? 1 : 0;  // lp_twoside
   const std::ptrdiff_t sideOffset = std::ptrdiff_t(side) * cfg.colourSideStride;
-  const int colorPlanes = cfg.separate ? 8 : 4;
+  constexpr int colorPlanes = Separate ? 8 : 4;
   Planes<T> p;
   const Setup<float> geometry = planeSetup<float>(w0, w1, w2);
   p.z = plane<float>(geometry, w0.z, w1.z, w2.z);  // depth: the float plane of the window z
@@ -717,21 +715,21 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
                       s.x0Center - s.x0Center == T(0) && s.y0Center - s.y0Center == T(0);
   const bool unitW = finite && invW[0] == T(1) && invW[1] == T(1) && invW[2] == T(1);
   if (!unitW) p.w = plane<T>(s, invW[0], invW[1], invW[2]);
-  if (cfg.smooth) {
+  if constexpr (Mode == 1) {
     const T* a0 = v0.colour + sideOffset;
     const T* a1 = v1.colour + sideOffset;
     const T* a2 = v2.colour + sideOffset;
     if constexpr (sizeof(T) == sizeof(float)) {
       // makePlane lane by lane.
-      F8 A0{}, A1{}, A2{};
-      if (cfg.separate) {
-        __builtin_memcpy(&A0, a0, 8 * sizeof(float));
-        __builtin_memcpy(&A1, a1, 8 * sizeof(float));
-        __builtin_memcpy(&A2, a2, 8 * sizeof(float));
+      F8 A0, A1, A2;
+      if constexpr (Separate) {
+        A0 = load8(a0);
+        A1 = load8(a1);
+        A2 = load8(a2);
       } else {
-        __builtin_memcpy(&A0, a0, 4 * sizeof(float));
-        __builtin_memcpy(&A1, a1, 4 * sizeof(float));
-        __builtin_memcpy(&A2, a2, 4 * sizeof(float));
+        A0 = load4(a0);
+        A1 = load4(a1);
+        A2 = load4(a2);
       }
       A0 = A0 * splat(invW[0]);
       A1 = A1 * splat(invW[1]);
@@ -745,14 +743,14 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
         p.color[k] = plane<T>(s, a0[k] * invW[0], a1[k] * invW[1], a2[k] * invW[2]);
     }
   }
-  if (cfg.keepSurface) {
+  if constexpr (KeepSurface) {
     for (int k = 0; k < 6; ++k)
-      p.surface[k] = plane<T>(s, v0.surface[k] * invW[0], v1.surface[k] * invW[1],
-                              v2.surface[k] * invW[2]);
+      p.surface[k] =
+          plane<T>(s, v0.surface[k] * invW[0], v1.surface[k] * invW[1], v2.surface[k] * invW[2]);
   }
-  if (cfg.flat) {
+  if constexpr (Mode == 0) {
     const T* f = tri.provoking + sideOffset;  // fragmentColor(provoking.color[side])
-    if (cfg.separate) {
+    if constexpr (Separate) {
       p.flat[0] = f[0] + f[4];
       p.flat[1] = f[1] + f[5];
       p.flat[2] = f[2] + f[6];
@@ -761,23 +759,36 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
       for (int k = 0; k < 4; ++k) p.flat[k] = f[k];
     }
   }
-  ShadeFn<T> shade;
-  if (cfg.flat)
-    shade = cfg.separate ? pickShade<T, 0, true>(unitW, cfg.keepSurface)
-                         : pickShade<T, 0, false>(unitW, cfg.keepSurface);
-  else if (cfg.smooth)
-    shade = cfg.separate ? pickShade<T, 1, true>(unitW, cfg.keepSurface)
-                         : pickShade<T, 1, false>(unitW, cfg.keepSurface);
-  else
-    shade = pickShade<T, 2, false>(unitW, cfg.keepSurface);
-  const std::size_t fragments = shade(cfg, p, coverage, rows, int(bx0), int(by0), tile, tri.object,
-                                      tri.meshTriangle, front);
+  const std::size_t fragments = unitW ? shadePixels<T, Mode, Separate, true, KeepSurface>(
+                                            cfg, p, coverage, rows, int(bx0), int(by0), tile,
+                                            tri.object, tri.meshTriangle, front)
+                                      : shadePixels<T, Mode, Separate, false, KeepSurface>(
+                                            cfg, p, coverage, rows, int(bx0), int(by0), tile,
+                                            tri.object, tri.meshTriangle, front);
   if (fragments > 0) {
     const int begin = int(by0) - tile.y0, end = int(by1) + 1 - tile.y0;
     if (begin < tile.dirtyBegin) tile.dirtyBegin = begin;
     if (end > tile.dirtyEnd) tile.dirtyEnd = end;
   }
   return fragments;
+}
+
+template <class T, int Mode, bool Separate>
+RasterFn<T> pickSurface(bool keepSurface) {
+  return keepSurface ? &rasterTriangle<T, Mode, Separate, true>
+                     : &rasterTriangle<T, Mode, Separate, false>;
+}
+
+// The frame's rasterizer (RasterConfig: flat / smooth / neither, separate, keepSurface).
+template <class T>
+RasterFn<T> rasterFor(const RasterConfig& cfg) {
+  if (cfg.flat)
+    return cfg.separate ? pickSurface<T, 0, true>(cfg.keepSurface)
+                        : pickSurface<T, 0, false>(cfg.keepSurface);
+  if (cfg.smooth)
+    return cfg.separate ? pickSurface<T, 1, true>(cfg.keepSurface)
+                        : pickSurface<T, 1, false>(cfg.keepSurface);
+  return pickSurface<T, 2, false>(cfg.keepSurface);
 }
 
 // The finished tile into the image (float or RGBA8 as llvmpipe stores it) and the buffers kept.
@@ -802,8 +813,7 @@ void writeTile(const Tile<T>& tile, const TileOutput<T>& out) {
     }
     if (out.colorT)
       for (int k = 0; k < width * 4; ++k) out.colorT[base * 4 + std::size_t(k)] = c[k];
-    if (out.object)
-      __builtin_memcpy(out.object + base, tile.object + t0, std::size_t(width) * 4);
+    if (out.object) __builtin_memcpy(out.object + base, tile.object + t0, std::size_t(width) * 4);
     if (out.triangle)
       __builtin_memcpy(out.triangle + base, tile.triangle + t0, std::size_t(width) * 4);
     if (out.frontFacing)
@@ -830,7 +840,7 @@ void writeTile(const Tile<T>& tile, const TileOutput<T>& out) {
 template <class T>
 Kernels<T> kernels() {
   Kernels<T> k;
-  k.raster = &rasterTriangle<T>;
+  k.rasterFor = &rasterFor<T>;
   k.writeTile = &writeTile<T>;
   if constexpr (sizeof(T) == sizeof(float)) {
     k.transform = &transformFloat;

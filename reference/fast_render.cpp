@@ -71,8 +71,12 @@ struct ClippedTriangle {
 };
 
 struct BinEntry {
-  std::uint32_t index;   // mesh triangle of `object`, or (kClippedBit |) the chunk's clipped one
+  std::uint32_t index;  // mesh triangle of `object`, or (kClippedBit |) the chunk's clipped one
   std::uint32_t object;
+  // A mesh triangle's vertices (global indices into the vertex arrays), so that the tile reads
+  // them without going through the object and its index buffer: that chain of dependent loads
+  // stood before every triangle's set-up.
+  std::uint32_t vertex[3];
 };
 
 // One chunk of consecutive triangles, binned: the entries of tile t are
@@ -139,6 +143,33 @@ void onThreads(int threads, F&& f) {
   for (std::thread& t : pool) t.join();
 }
 
+// Runs f(thread, item) for every item in [0, n) on up to `threads` threads. Each thread starts on
+// its own contiguous share (the vertices a thread transforms are then mostly the ones it bins,
+// in its own cache), and a thread whose share is done takes the others' remaining items one at
+// a time, so a thread the system delays does not hold the frame back. Which thread draws an item
+// never changes the result (every item writes its own outputs).
+template <class F>
+void forEachItem(int threads, std::size_t n, F&& f) {
+  if (n == 0) return;
+  const int t = int(std::min<std::size_t>(std::size_t(std::max(threads, 1)), n));
+  struct alignas(64) Share {
+    std::atomic<std::size_t> next{0};
+    std::size_t end = 0;
+  };
+  std::vector<Share> shares(static_cast<std::size_t>(t));
+  for (int k = 0; k < t; ++k) {
+    shares[std::size_t(k)].next = n * std::size_t(k) / std::size_t(t);
+    shares[std::size_t(k)].end = n * std::size_t(k + 1) / std::size_t(t);
+  }
+  onThreads(t, [&](int thread) {
+    for (int j = 0; j < t; ++j) {
+      Share& share = shares[std::size_t((thread + j) % t)];
+      for (std::size_t i; (i = share.next.fetch_add(1, std::memory_order_relaxed)) < share.end;)
+        f(thread, i);
+    }
+  });
+}
+
 // Resizes a buffer that every pixel will be written into (no clearing needed), or frees it.
 template <class V>
 void keep(V& v, bool wanted, std::size_t n) {
@@ -171,38 +202,23 @@ class FastRenderer {
     const std::size_t chunks = s.chunkCount;
     const std::size_t tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
     // 1. Vertices.
-    std::atomic<std::size_t> next{0};
-    onThreads(workers(vertexItems), [&](int thread) {
-      ThreadSpace<T>& space = *s.threads[std::size_t(thread)];
-      for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < vertexItems;)
-        vertices(s.vertexWork[i], space.eye);
+    forEachItem(threads_, vertexItems, [&](int thread, std::size_t i) {
+      vertices(s.vertexWork[i], s.threads[std::size_t(thread)]->eye);
     });
     // 2. Triangles into tiles.
-    next = 0;
-    onThreads(workers(chunks), [&](int thread) {
-      ThreadSpace<T>& space = *s.threads[std::size_t(thread)];
-      for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < chunks;)
-        bin(s.chunks[i], space);
+    forEachItem(threads_, chunks, [&](int thread, std::size_t i) {
+      bin(s.chunks[i], *s.threads[std::size_t(thread)]);
     });
     // 3. Tiles.
-    next = 0;
     std::vector<std::size_t> fragments(std::size_t(threads_), 0);
-    onThreads(workers(tiles), [&](int thread) {
-      ThreadSpace<T>& space = *s.threads[std::size_t(thread)];
-      std::size_t f = 0;
-      for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < tiles;)
-        f += drawTile(i, space);
-      fragments[std::size_t(thread)] = f;
+    forEachItem(threads_, tiles, [&](int thread, std::size_t i) {
+      fragments[std::size_t(thread)] += drawTile(i, *s.threads[std::size_t(thread)]);
     });
     out_.fragments = 0;
     for (std::size_t f : fragments) out_.fragments += f;
   }
 
  private:
-  int workers(std::size_t items) const {
-    return int(std::min<std::size_t>(std::size_t(threads_), std::max<std::size_t>(items, 1)));
-  }
-
   void setUp() {
     FastScratch<T>& s = *s_;
     const int width = prepared_.width, height = prepared_.height;
@@ -230,6 +246,7 @@ class FastRenderer {
     config_.smooth = shade_ == scene::Shade::Smooth;
     config_.cull = options_.cull;
     config_.colourSideStride = sideStride_;
+    raster_ = kernels_.rasterFor(config_);
 
     // Outputs: every pixel is written by its tile.
     const std::size_t pixels = std::size_t(width) * std::size_t(height);
@@ -466,7 +483,9 @@ class FastRenderer {
       typename ThreadSpace<T>::Binned x;
       if (any == 0) {
         if (tilesOf(a, b, c, x)) {
-          x.entry = {std::uint32_t(t), std::uint32_t(o)};
+          x.entry = {std::uint32_t(t),
+                     std::uint32_t(o),
+                     {std::uint32_t(g0), std::uint32_t(g1), std::uint32_t(g2)}};
           binned.push_back(x);
         }
         continue;
@@ -480,15 +499,14 @@ class FastRenderer {
         v.attributes = clipAttributes(gi);
         return v;
       };
-      const std::vector<Vertex> polygon =
-          clipTriangle(vertex(g0, index[0], a), vertex(g1, index[1], b), vertex(g2, index[2], c),
-                       any, viewport_,
-                       [](const ClipAttributes<T>& p, const ClipAttributes<T>& q, float u) {
-                         return lerp(p, q, u);
-                       });
+      const std::vector<Vertex> polygon = clipTriangle(
+          vertex(g0, index[0], a), vertex(g1, index[1], b), vertex(g2, index[2], c), any, viewport_,
+          [](const ClipAttributes<T>& p, const ClipAttributes<T>& q, float u) {
+            return lerp(p, q, u);
+          });
       auto point = [](const Vertex& v) {
-        return WindowPoint{v.window.x, v.window.y, v.window.z, v.window.invW,
-                           snap(v.window.x),   snap(v.window.y), 0, 0};
+        return WindowPoint{v.window.x,       v.window.y,       v.window.z, v.window.invW,
+                           snap(v.window.x), snap(v.window.y), 0,          0};
       };
       // emit_poly: (p[i−1], p[i], p[0]); the flat colour is the mesh triangle's last vertex's.
       for (std::size_t k = 2; k < polygon.size(); ++k) {
@@ -502,7 +520,7 @@ class FastRenderer {
         ct.object = std::int32_t(o);
         ct.meshTriangle = std::int32_t(t);
         if (!tilesOf(ct.window[0], ct.window[1], ct.window[2], x)) continue;
-        x.entry = {kClippedBit | std::uint32_t(chunk.clipped.size()), std::uint32_t(o)};
+        x.entry = {kClippedBit | std::uint32_t(chunk.clipped.size()), std::uint32_t(o), {0, 0, 0}};
         chunk.clipped.push_back(ct);
         binned.push_back(x);
       }
@@ -512,8 +530,7 @@ class FastRenderer {
     chunk.offsets.assign(tiles + 1, 0);
     for (const auto& b : binned)
       for (int ty = b.ty0; ty <= b.ty1; ++ty)
-        for (int tx = b.tx0; tx <= b.tx1; ++tx)
-          ++chunk.offsets[std::size_t(ty * tilesX_ + tx) + 1];
+        for (int tx = b.tx0; tx <= b.tx1; ++tx) ++chunk.offsets[std::size_t(ty * tilesX_ + tx) + 1];
     for (std::size_t i = 0; i < tiles; ++i) chunk.offsets[i + 1] += chunk.offsets[i];
     chunk.entries.resize(chunk.offsets[tiles]);
     space.fill.assign(chunk.offsets.begin(), chunk.offsets.end() - 1);
@@ -550,7 +567,8 @@ class FastRenderer {
   std::size_t drawTile(std::size_t tileIndex, ThreadSpace<T>& space) {
     const FastScratch<T>& s = *s_;
     fast::Tile<T>& tile = space.tile;
-    const int tx = int(tileIndex % std::size_t(tilesX_)), ty = int(tileIndex / std::size_t(tilesX_));
+    const int tx = int(tileIndex % std::size_t(tilesX_)),
+              ty = int(tileIndex / std::size_t(tilesX_));
     tile.x0 = tx * kTileSize;
     tile.y0 = ty * kTileSize;
     tile.x1 = std::min(tile.x0 + kTileSize, out_.width);
@@ -563,7 +581,15 @@ class FastRenderer {
       const std::uint32_t begin = chunk.offsets[tileIndex], end = chunk.offsets[tileIndex + 1];
       for (std::uint32_t e = begin; e < end; ++e) {
         const BinEntry& entry = chunk.entries[e];
-        const ObjectData<T>& d = s.objects[entry.object];
+        if (e + 1 < end) {  // the next triangle's vertices, while this one is drawn
+          const BinEntry& next = chunk.entries[e + 1];
+          for (int i = 0; i < 3; ++i) {
+            __builtin_prefetch(&s.window[next.vertex[i]]);
+            if (colourStride_ > 0)
+              __builtin_prefetch(s.colour.data() +
+                                 std::size_t(next.vertex[i]) * std::size_t(colourStride_));
+          }
+        }
         fast::TriangleRef<T> tri;
         if (entry.index & kClippedBit) {
           const ClippedTriangle<T>& ct = chunk.clipped[entry.index & ~kClippedBit];
@@ -572,13 +598,12 @@ class FastRenderer {
           tri.provoking = s.colour.data() + ct.provoking * std::size_t(colourStride_);
           tri.meshTriangle = ct.meshTriangle;
         } else {
-          const std::uint32_t* index = d.mesh->indices.data() + 3 * std::size_t(entry.index);
-          for (int i = 0; i < 3; ++i) tri.v[i] = meshVertex(d.vertexBase + index[i]);
+          for (int i = 0; i < 3; ++i) tri.v[i] = meshVertex(entry.vertex[i]);
           tri.provoking = tri.v[2].colour;
           tri.meshTriangle = std::int32_t(entry.index);
         }
         tri.object = std::int32_t(entry.object);
-        fragments += kernels_.raster(config_, tri, tile);
+        fragments += raster_(config_, tri, tile);
       }
     }
     if (phong_ && fragments > 0) lightPixels(tile, space.eye);
@@ -678,6 +703,7 @@ class FastRenderer {
   FastScratch<T>* s_ = nullptr;
   fast::Kernels<T> kernels_;
   fast::RasterConfig config_;
+  fast::RasterFn<T> raster_ = nullptr;
   scene::Shade shade_ = scene::Shade::Smooth;
   bool phong_ = false, twoSide_ = false, separate_ = false, keepSurface_ = false;
   bool clearObject_ = true, clearTriangle_ = true, clearFacing_ = true, clearDepth_ = true;
