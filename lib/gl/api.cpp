@@ -26,6 +26,10 @@ std::string loadApi(Api& api, const ProcLoader& load, bool requireExt) {
   return missing.empty() ? std::string() : "GL entry points not found: " + missing;
 }
 
+bool hasBufferObjects(const Api& api) {
+  return api.glGenBuffers && api.glDeleteBuffers && api.glBindBuffer && api.glBufferData;
+}
+
 std::string enumName(GLenum value) {
   // Values 0 and 1 (GL_FALSE/GL_NONE/GL_POINTS, GL_TRUE/GL_LINES) and bit masks
   // (GL_COLOR_BUFFER_BIT == GL_LIGHT0) are ambiguous: callers name those themselves.
@@ -88,6 +92,9 @@ std::string enumName(GLenum value) {
     LIGHTLAB_GL_ENUM(GL_RENDER)
     LIGHTLAB_GL_ENUM(GL_3D_COLOR)
     LIGHTLAB_GL_ENUM(GL_FRAMEBUFFER)
+    LIGHTLAB_GL_ENUM(GL_ARRAY_BUFFER)
+    LIGHTLAB_GL_ENUM(GL_ELEMENT_ARRAY_BUFFER)
+    LIGHTLAB_GL_ENUM(GL_STATIC_DRAW)
     LIGHTLAB_GL_ENUM(GL_RENDERBUFFER)
     LIGHTLAB_GL_ENUM(GL_COLOR_ATTACHMENT0)
     LIGHTLAB_GL_ENUM(GL_DEPTH_ATTACHMENT)

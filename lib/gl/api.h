@@ -83,8 +83,18 @@ namespace lightlab::gl {
   X(glRenderbufferStorage, PFNGLRENDERBUFFERSTORAGEPROC)
 
 // Entry points used where the context has them, never required (null when the loader has
-// none): glClipControl (GL 4.5, GL_ARB_clip_control), the EGL backend's orientation.
-#define LIGHTLAB_GL_OPTIONAL_ENTRY_POINTS(X) X(glClipControl, PFNGLCLIPCONTROLPROC)
+// none): glClipControl (GL 4.5, GL_ARB_clip_control), the EGL backend's orientation; buffer
+// objects (GL 1.5), which hold the meshes (the Driver draws from client arrays without them).
+#define LIGHTLAB_GL_OPTIONAL_ENTRY_POINTS(X) \
+  X(glClipControl, PFNGLCLIPCONTROLPROC)     \
+  X(glGenBuffers, PFNGLGENBUFFERSPROC)       \
+  X(glDeleteBuffers, PFNGLDELETEBUFFERSPROC) \
+  X(glBindBuffer, PFNGLBINDBUFFERPROC)       \
+  X(glBufferData, PFNGLBUFFERDATAPROC)
+
+// Whether the context has buffer objects (all four entry points).
+struct Api;
+bool hasBufferObjects(const Api& api);
 
 struct Api {
 #define LIGHTLAB_GL_DECLARE_CORE(name) decltype(&::name) name = nullptr;

@@ -131,13 +131,16 @@ std::string CallTrace::toCProgram(const std::string& title) const {
   out << " */\n";
   if (!blocksKept)
     out << "#error \"recorded without its data blocks (DrawOptions::traceData = false)\"\n";
-  out << "#include <GL/osmesa.h>\n"
+  out << "#define GL_GLEXT_PROTOTYPES /* glGenBuffers and the other GL 1.5 calls */\n"
+      << "#include <GL/osmesa.h>\n"
       << "#include <math.h>\n"
       << "#include <stdio.h>\n"
       << "#include <stdlib.h>\n\n"
       << "enum { kWidth = " << width << ", kHeight = " << height << " };\n\n";
   for (const DataBlock& block : blocks) writeBlock(out, block);
   if (!blocks.empty()) out << "\n";
+  for (const std::string& buffer : bufferObjects) out << "static GLuint " << buffer << ";\n";
+  if (!bufferObjects.empty()) out << "\n";
 
   const char* type = floatBuffer ? "GLfloat" : "GLubyte";
   out << "static int writePpm(const char* path, const " << type << "* rgba) {\n"

@@ -38,6 +38,8 @@ struct DataBlock {
 struct CallTrace {
   std::vector<Call> calls;
   std::vector<DataBlock> blocks;
+  // The buffer objects the calls name (GLuint variables of the exported program).
+  std::vector<std::string> bufferObjects;
   int width = 0, height = 0;
   bool floatBuffer = true;
   std::string renderer;  // GL_RENDERER of the context the calls were recorded on

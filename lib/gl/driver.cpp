@@ -85,6 +85,12 @@ struct DriverState {
   const void* vertexPointer = nullptr;
   const void* normalPointer = nullptr;
   const void* colorPointer = nullptr;
+  // Buffer objects: what is bound, the buffer each array pointer was given with (0: client
+  // memory), and the meshes held in buffers (the shared_ptr keeps each mesh, so its address
+  // cannot be reused by another mesh while its buffers exist).
+  GLuint arrayBuffer = 0, elementBuffer = 0;
+  GLuint vertexBuffer = 0, normalBuffer = 0;
+  std::vector<MeshBuffers> meshBuffers;
 
   explicit DriverState(int width, int height) : viewport{0, 0, width, height} {
     for (int i = 0; i < scene::kMaxLights; ++i) lights[i] = initialLight(i);
@@ -198,6 +204,38 @@ void Gl::vertexPointer(const float* data, const std::string& block) {
 void Gl::normalPointer(const float* data, const std::string& block) {
   issue({"glNormalPointer", {e(GL_FLOAT), std::int64_t(0), DataRef{block}}},
         [&] { api_.glNormalPointer(GL_FLOAT, 0, data); });
+}
+void Gl::vertexOffset(std::size_t offset) {
+  issue({"glVertexPointer", {std::int64_t(3), e(GL_FLOAT), std::int64_t(0), std::int64_t(offset)}},
+        [&] { api_.glVertexPointer(3, GL_FLOAT, 0, reinterpret_cast<const void*>(offset)); });
+}
+void Gl::normalOffset(std::size_t offset) {
+  issue({"glNormalPointer", {e(GL_FLOAT), std::int64_t(0), std::int64_t(offset)}},
+        [&] { api_.glNormalPointer(GL_FLOAT, 0, reinterpret_cast<const void*>(offset)); });
+}
+void Gl::drawTrianglesFromBuffer(std::size_t count) {
+  issue({"glDrawElements",
+         {e(GL_TRIANGLES), std::int64_t(count), e(GL_UNSIGNED_INT), std::int64_t(0)}},
+        [&] { api_.glDrawElements(GL_TRIANGLES, GLsizei(count), GL_UNSIGNED_INT, nullptr); });
+}
+GLuint Gl::genBuffer(const std::string& name) {
+  GLuint buffer = 0;
+  issue({"glGenBuffers", {std::int64_t(1), DataRef{"&" + name}}},
+        [&] { api_.glGenBuffers(1, &buffer); });
+  return ok() ? buffer : 0;
+}
+void Gl::deleteBuffer(GLuint buffer, const std::string& name) {
+  issue({"glDeleteBuffers", {std::int64_t(1), DataRef{"&" + name}}},
+        [&] { api_.glDeleteBuffers(1, &buffer); });
+}
+void Gl::bindBuffer(GLenum target, GLuint buffer, const std::string& name) {
+  Arg shown = buffer == 0 ? Arg(std::int64_t(0)) : Arg(DataRef{name});
+  issue({"glBindBuffer", {e(target), std::move(shown)}},
+        [&] { api_.glBindBuffer(target, buffer); });
+}
+void Gl::bufferData(GLenum target, std::size_t bytes, const void* data, const std::string& block) {
+  issue({"glBufferData", {e(target), std::int64_t(bytes), DataRef{block}, e(GL_STATIC_DRAW)}},
+        [&] { api_.glBufferData(target, GLsizeiptr(bytes), data, GL_STATIC_DRAW); });
 }
 void Gl::colorPointer(const std::uint8_t* data, const std::string& block) {
   issue({"glColorPointer", {std::int64_t(4), e(GL_UNSIGNED_BYTE), std::int64_t(0), DataRef{block}}},
@@ -536,16 +574,37 @@ void DriverSession::setClientState(bool& state, GLenum array, bool on) {
   if (gl_.ok()) state = on;
 }
 
-void DriverSession::setVertexPointer(const float* data, const std::string& block) {
-  if (state_->vertexPointer == data) return;
-  gl_.vertexPointer(data, block);
-  if (gl_.ok()) state_->vertexPointer = data;
+void DriverSession::setBuffer(GLenum target, GLuint buffer, const std::string& name) {
+  GLuint& bound = target == GL_ARRAY_BUFFER ? state_->arrayBuffer : state_->elementBuffer;
+  if (bound == buffer) return;
+  gl_.bindBuffer(target, buffer, name);
+  if (gl_.ok()) bound = buffer;
 }
 
-void DriverSession::setNormalPointer(const float* data, const std::string& block) {
-  if (state_->normalPointer == data) return;
-  gl_.normalPointer(data, block);
-  if (gl_.ok()) state_->normalPointer = data;
+// glVertexPointer / glNormalPointer take the GL_ARRAY_BUFFER bound at the call: 0 for client
+// memory (a probe's arrays), the mesh's buffer for offset 0 into it.
+void DriverSession::setVertexPointer(GLuint buffer, const float* data, const std::string& block) {
+  if (state_->vertexBuffer == buffer && state_->vertexPointer == data) return;
+  setBuffer(GL_ARRAY_BUFFER, buffer, block + "Buffer");
+  if (buffer != 0)
+    gl_.vertexOffset(0);
+  else
+    gl_.vertexPointer(data, block);
+  if (!gl_.ok()) return;
+  state_->vertexBuffer = buffer;
+  state_->vertexPointer = data;
+}
+
+void DriverSession::setNormalPointer(GLuint buffer, const float* data, const std::string& block) {
+  if (state_->normalBuffer == buffer && state_->normalPointer == data) return;
+  setBuffer(GL_ARRAY_BUFFER, buffer, block + "Buffer");
+  if (buffer != 0)
+    gl_.normalOffset(0);
+  else
+    gl_.normalPointer(data, block);
+  if (!gl_.ok()) return;
+  state_->normalBuffer = buffer;
+  state_->normalPointer = data;
 }
 
 std::string DriverSession::blockName(const char* what, const scene::Mesh* mesh) {
@@ -567,18 +626,109 @@ void DriverSession::addBlocks(const scene::Mesh* mesh) {
   trace_.blocks.push_back({"indices" + n, {}, mesh->indices});
 }
 
-void DriverSession::meshArrays(const scene::Mesh& mesh) {
+void DriverSession::noteBuffer(const std::string& name) {
+  for (const std::string& b : trace_.bufferObjects)
+    if (b == name) return;
+  trace_.bufferObjects.push_back(name);
+}
+
+MeshBuffers* DriverSession::meshBuffers(const std::shared_ptr<const scene::Mesh>& mesh) {
+  if (!options_.bufferObjects || !hasBufferObjects(backend_.api())) return nullptr;
   DriverState& s = *state_;
+  for (MeshBuffers& b : s.meshBuffers)
+    if (b.mesh == mesh) return &b;
+  // First draw of this mesh in this context: three buffers, filled once (GL_STATIC_DRAW).
+  MeshBuffers b;
+  b.mesh = mesh;
+  const std::string positions = blockName("positions", mesh.get()),
+                    normals = blockName("normals", mesh.get()),
+                    indices = blockName("indices", mesh.get());
+  noteBuffer(positions + "Buffer");
+  noteBuffer(normals + "Buffer");
+  noteBuffer(indices + "Buffer");
+  b.positions = gl_.genBuffer(positions + "Buffer");
+  b.normals = gl_.genBuffer(normals + "Buffer");
+  b.indices = gl_.genBuffer(indices + "Buffer");
+  if (!gl_.ok()) return nullptr;
+  s.meshBuffers.push_back(b);  // before filling: a failure below still frees them later
+  // Positions last: glVertexPointer, which comes next, finds their buffer bound.
+  setBuffer(GL_ELEMENT_ARRAY_BUFFER, b.indices, indices + "Buffer");
+  gl_.bufferData(GL_ELEMENT_ARRAY_BUFFER, mesh->indices.size() * sizeof(std::uint32_t),
+                 mesh->indices.data(), indices);
+  setBuffer(GL_ARRAY_BUFFER, b.normals, normals + "Buffer");
+  gl_.bufferData(GL_ARRAY_BUFFER, mesh->normals.size() * sizeof(glm::vec3),
+                 glm::value_ptr(mesh->normals.front()), normals);
+  setBuffer(GL_ARRAY_BUFFER, b.positions, positions + "Buffer");
+  gl_.bufferData(GL_ARRAY_BUFFER, mesh->positions.size() * sizeof(glm::vec3),
+                 glm::value_ptr(mesh->positions.front()), positions);
+  return gl_.ok() ? &s.meshBuffers.back() : nullptr;
+}
+
+void DriverSession::meshArrays(const std::shared_ptr<const scene::Mesh>& meshPtr) {
+  DriverState& s = *state_;
+  const scene::Mesh& mesh = *meshPtr;
   setClientState(s.vertexArray, GL_VERTEX_ARRAY, true);
   setClientState(s.normalArray, GL_NORMAL_ARRAY, true);
   setClientState(s.colorArray, GL_COLOR_ARRAY, false);
   addBlocks(&mesh);
-  setVertexPointer(glm::value_ptr(mesh.positions.front()), blockName("positions", &mesh));
-  setNormalPointer(glm::value_ptr(mesh.normals.front()), blockName("normals", &mesh));
+  const std::string positions = blockName("positions", &mesh),
+                    normals = blockName("normals", &mesh);
+  MeshBuffers* b = meshBuffers(meshPtr);
+  if (!gl_.ok()) return;
+  if (b != nullptr) {
+    b->drawn = true;
+    noteBuffer(positions + "Buffer");
+    noteBuffer(normals + "Buffer");
+    noteBuffer(blockName("indices", &mesh) + "Buffer");
+    setVertexPointer(b->positions, glm::value_ptr(mesh.positions.front()), positions);
+    setNormalPointer(b->normals, glm::value_ptr(mesh.normals.front()), normals);
+  } else {
+    setVertexPointer(0, glm::value_ptr(mesh.positions.front()), positions);
+    setNormalPointer(0, glm::value_ptr(mesh.normals.front()), normals);
+  }
 }
 
 void DriverSession::drawMesh(const scene::Mesh& mesh) {
-  gl_.drawTriangles(mesh.indices.data(), mesh.indices.size(), blockName("indices", &mesh));
+  const std::string indices = blockName("indices", &mesh);
+  for (const MeshBuffers& b : state_->meshBuffers) {
+    if (!options_.bufferObjects || b.mesh.get() != &mesh) continue;
+    setBuffer(GL_ELEMENT_ARRAY_BUFFER, b.indices, indices + "Buffer");
+    gl_.drawTrianglesFromBuffer(mesh.indices.size());
+    return;
+  }
+  setBuffer(GL_ELEMENT_ARRAY_BUFFER, 0, "");
+  gl_.drawTriangles(mesh.indices.data(), mesh.indices.size(), indices);
+}
+
+void DriverSession::releaseUnusedBuffers() {
+  DriverState& s = *state_;
+  std::vector<MeshBuffers> kept;
+  for (MeshBuffers& b : s.meshBuffers) {
+    if (b.drawn || !gl_.ok()) {
+      b.drawn = false;
+      kept.push_back(std::move(b));
+      continue;
+    }
+    // Deleting a bound buffer resets its bindings in this context to 0 (GL 2.1 §2.9). The
+    // array pointers that used it are marked unknown (null), so the next draw sets them again.
+    for (GLuint id : {b.positions, b.normals, b.indices}) {
+      if (id == 0) continue;
+      const std::string name = "buffer" + std::to_string(id);  // not one of this trace's
+      noteBuffer(name);
+      gl_.deleteBuffer(id, name);
+      if (s.arrayBuffer == id) s.arrayBuffer = 0;
+      if (s.elementBuffer == id) s.elementBuffer = 0;
+      if (s.vertexBuffer == id) {
+        s.vertexBuffer = 0;
+        s.vertexPointer = nullptr;
+      }
+      if (s.normalBuffer == id) {
+        s.normalBuffer = 0;
+        s.normalPointer = nullptr;
+      }
+    }
+  }
+  s.meshBuffers = std::move(kept);
 }
 
 void DriverSession::pointArrays(const float* positions, const float* normals,
@@ -587,9 +737,10 @@ void DriverSession::pointArrays(const float* positions, const float* normals,
   setClientState(s.vertexArray, GL_VERTEX_ARRAY, true);
   setClientState(s.normalArray, GL_NORMAL_ARRAY, true);
   setClientState(s.colorArray, GL_COLOR_ARRAY, colours != nullptr);
-  setVertexPointer(positions, block + "Positions");
-  setNormalPointer(normals, block + "Normals");
+  setVertexPointer(0, positions, block + "Positions");
+  setNormalPointer(0, normals, block + "Normals");
   if (colours != nullptr && s.colorPointer != colours) {
+    setBuffer(GL_ARRAY_BUFFER, 0, "");  // client memory: glColorPointer takes the binding too
     gl_.colorPointer(colours, block + "Colours");
     if (gl_.ok()) s.colorPointer = colours;
   }
@@ -618,9 +769,10 @@ DrawResult Driver::draw(const scene::Scene& scene, const scene::PreparedScene& p
     if (!session.ok()) break;
     session.modelview(placed.eyeFromObject);
     if (mesh.indices.empty() || mesh.positions.empty()) continue;
-    session.meshArrays(mesh);
+    session.meshArrays(placed.mesh);
     session.drawMesh(mesh);
   }
+  session.releaseUnusedBuffers();
   session.finish();
   return result;
 }

@@ -23,6 +23,9 @@ struct DrawOptions {
   // CallTrace::toCProgram needs. false: every call is still recorded, with its arguments and the
   // name of the block it points to, but no data is copied (a window redrawing often, probes).
   bool traceData = true;
+  // Meshes in buffer objects, filled once per context (where GL has them); false: every draw
+  // points GL at client memory, which it reads again at each glDrawElements.
+  bool bufferObjects = true;
 };
 
 class Driver {

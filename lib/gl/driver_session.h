@@ -18,10 +18,18 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace lightlab::gl {
+
+// A mesh held in buffer objects of one context (DriverState::meshBuffers).
+struct MeshBuffers {
+  std::shared_ptr<const scene::Mesh> mesh;
+  GLuint positions = 0, normals = 0, indices = 0;
+  bool drawn = false;  // by the current frame
+};
 
 // Issues GL calls through the entry-point table, records each, checks glGetError after each.
 // After the first error every further call is skipped (ok() is false).
@@ -49,10 +57,22 @@ class Gl {
   void lightModeli(GLenum pname, EnumArg value);
   void shadeModel(GLenum mode);
   void frontFace(GLenum mode);
+  // The array pointers: client memory (`block` names it), or with `offset` an offset into the
+  // buffer bound to GL_ARRAY_BUFFER (shown as the number, 0).
   void vertexPointer(const float* data, const std::string& block);
   void normalPointer(const float* data, const std::string& block);
+  void vertexOffset(std::size_t offset);  // 0: from the buffer's start (all lightlab uses)
+  void normalOffset(std::size_t offset);
   void colorPointer(const std::uint8_t* data, const std::string& block);  // 4 × GL_UNSIGNED_BYTE
   void drawTriangles(const std::uint32_t* indices, std::size_t count, const std::string& block);
+  // glDrawElements from the buffer bound to GL_ELEMENT_ARRAY_BUFFER, from its start.
+  void drawTrianglesFromBuffer(std::size_t count);
+  // Buffer objects (GL 1.5); `name` is how the trace names the buffer (a GLuint variable of
+  // the exported program, CallTrace::bufferObjects).
+  GLuint genBuffer(const std::string& name);
+  void deleteBuffer(GLuint buffer, const std::string& name);
+  void bindBuffer(GLenum target, GLuint buffer, const std::string& name);  // name "" for 0
+  void bufferData(GLenum target, std::size_t bytes, const void* data, const std::string& block);
   void drawPoints(GLint first, GLsizei count);  // glDrawArrays(GL_POINTS, …)
   void passThrough(float token);
   void feedbackBuffer(GLsizei size, GLenum type, float* buffer, const std::string& block);
@@ -111,8 +131,13 @@ class DriverSession {
   void lighting(bool on);
   void modelview(const glm::mat4& eyeFromObject);
   // Vertex and normal arrays on, pointing at the mesh (data blocks recorded once per mesh).
-  void meshArrays(const scene::Mesh& mesh);
+  // Where the context has buffer objects the mesh lives in three of them (positions, normals,
+  // indices), made and filled the first time the context draws the mesh and kept while the
+  // mesh is drawn in every frame (DriverState holds the mesh, so its address is its identity).
+  void meshArrays(const std::shared_ptr<const scene::Mesh>& mesh);
   void drawMesh(const scene::Mesh& mesh);
+  // End of a raster frame: the buffers of meshes this frame did not draw are deleted.
+  void releaseUnusedBuffers();
   // Arrays of the caller's (probe points); `block` names the data in the trace. colours: null
   // turns the colour array off.
   void pointArrays(const float* positions, const float* normals, const std::uint8_t* colours,
@@ -123,9 +148,15 @@ class DriverSession {
   void setEnable(bool& state, GLenum cap, bool on);
   void setMatrixMode(GLenum mode);
   void setClientState(bool& state, GLenum array, bool on);
-  void setVertexPointer(const float* data, const std::string& block);
-  void setNormalPointer(const float* data, const std::string& block);
+  // A client pointer (buffer 0) or, with buffer != 0, offset 0 into that buffer.
+  void setVertexPointer(GLuint buffer, const float* data, const std::string& block);
+  void setNormalPointer(GLuint buffer, const float* data, const std::string& block);
+  void setBuffer(GLenum target, GLuint buffer, const std::string& name);
   std::string blockName(const char* what, const scene::Mesh* mesh);
+  void noteBuffer(const std::string& name);  // into CallTrace::bufferObjects, once
+  // The mesh's buffers in this context, made and filled on first use; null without buffer
+  // objects (or after an error).
+  MeshBuffers* meshBuffers(const std::shared_ptr<const scene::Mesh>& mesh);
   void addBlocks(const scene::Mesh* mesh);
 
   Backend& backend_;

@@ -108,7 +108,7 @@ FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
     session.objectState(k);
     session.modelview(prepared.objects[k].eyeFromObject);
     if (mesh.positions.empty()) continue;
-    session.meshArrays(mesh);
+    session.meshArrays(prepared.objects[k].mesh);
     for (std::size_t first = 0; first < mesh.positions.size() && session.ok();
          first += kFeedbackChunk) {
       const std::size_t count = std::min(kFeedbackChunk, mesh.positions.size() - first);

@@ -27,8 +27,7 @@ inline double cpuNow() {
 }
 
 inline double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // Every scene file of app/scenes, sorted by name.
@@ -106,7 +105,9 @@ inline std::size_t triangleCount(const scene::PreparedScene& p) {
 // kept between frames.
 class GlFrame {
  public:
-  GlFrame(const scene::Scene& scene, const scene::PreparedScene& prepared, bool traceData = false)
+  // bufferObjects: the meshes in buffer objects (the Driver's default), else client arrays.
+  GlFrame(const scene::Scene& scene, const scene::PreparedScene& prepared, bool traceData = false,
+          bool bufferObjects = true)
       : scene_(scene), prepared_(prepared) {
     gl::BackendOptions o;
     o.width = prepared.width;
@@ -117,6 +118,7 @@ class GlFrame {
     backend_ = std::move(r.backend);
     pixels_.resize(std::size_t(prepared.width) * std::size_t(prepared.height) * 4);
     options_.traceData = traceData;
+    options_.bufferObjects = bufferObjects;
   }
   void draw() {
     gl::Driver driver(*backend_);

@@ -6,6 +6,7 @@
 //   Path/<scene>/<size>         the fast path against the scalar path (both the reference)
 //   Scaling/triangles/<n>       4×4 sphere grid at 1024², 2 thousand to 2 million triangles
 //   Scaling/pixels/<side>       watt-kd-ks (147,456 triangles) at 256² to 4096²
+//   Submission/<scene>/1024     llvmpipe from client arrays (first) against buffer objects
 // Wall-clock time: each side uses every core (llvmpipe's LP_NUM_THREADS default, the
 // reference's threads = 0). Frames reuse their buffers (renderInto, the OSMesa buffer).
 #include "bench_common.h"
@@ -104,6 +105,33 @@ void referenceOnly(benchmark::State& state, const scene::Scene& scene, int size)
   state.counters["reference_cpu_ms"] = 1e3 * cpu / double(state.iterations());
 }
 
+// GL from client arrays (first) against the same frame from buffer objects (second), each in
+// its own context: what keeping the meshes in GL saves a frame.
+void submission(benchmark::State& state, const scene::Scene& scene, int size) {
+  const scene::PreparedScene prepared = scene::prepare(scene, size, size);
+  GlFrame client(scene, prepared, false, false), buffers(scene, prepared, false, true);
+  client.draw();  // shaders compiled, buffers filled: not timed
+  buffers.draw();
+  Sides s;
+  for (auto _ : state) {
+    const double c0 = cpuNow(), t0 = now();
+    client.draw();
+    const double c1 = cpuNow(), t1 = now();
+    buffers.draw();
+    const double c2 = cpuNow(), t2 = now();
+    s.firstCpu += c1 - c0;
+    s.secondCpu += c2 - c1;
+    s.first += t1 - t0;
+    s.second += t2 - t1;
+    s.firstMin = std::min(s.firstMin, t1 - t0);
+    s.secondMin = std::min(s.secondMin, t2 - t1);
+    ++s.frames;
+    state.SetIterationTime(t2 - t0);
+  }
+  if (client.pixels() != buffers.pixels()) state.SkipWithError("the two submissions differ");
+  report(state, s, "client", "buffers");
+}
+
 // The scalar path (first) against the fast path (second).
 void paths(benchmark::State& state, const scene::Scene& scene, int size) {
   const scene::PreparedScene prepared = scene::prepare(scene, size, size);
@@ -152,6 +180,14 @@ void registerAll() {
         ->Unit(benchmark::kMillisecond)
         ->MinTime(1.0);
   }
+  for (const char* name : {"watt-kd-ks", "watt-ks-n", "eight-lights", "lambert-kd"}) {
+    const scene::Scene& s = galleryScene(name);
+    benchmark::RegisterBenchmark((std::string("Submission/") + name + "/1024").c_str(),
+                                 [&s](benchmark::State& st) { submission(st, s, 1024); })
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(1.0);
+  }
   for (const char* name : {"watt-kd-ks", "shading-phong", "spot", "eight-lights"}) {
     const scene::Scene& s = galleryScene(name);
     benchmark::RegisterBenchmark((std::string("Path/") + name + "/1024").c_str(),
@@ -175,8 +211,9 @@ void registerAll() {
   }
   const scene::Scene& watt = galleryScene("watt-kd-ks");
   for (int side : {256, 512, 1024, 2048, 4096}) {
-    benchmark::RegisterBenchmark(("Scaling/pixels/" + std::to_string(side)).c_str(),
-                                 [&watt, side](benchmark::State& state) { pair(state, watt, side); })
+    benchmark::RegisterBenchmark(
+        ("Scaling/pixels/" + std::to_string(side)).c_str(),
+        [&watt, side](benchmark::State& state) { pair(state, watt, side); })
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond)
         ->MinTime(1.0);

@@ -90,22 +90,14 @@ TEST(GlMinimalState, DefaultSceneIssuesOnlyFrameAndGeometry) {
   // No glMaterial*, no glLight* (light 0's defaults, its default position (0,0,1,0) in eye
   // space), no glLightModel*, no glShadeModel, no glViewport (the initial viewport is the
   // buffer), and clear colour (0,0,0,1) differs from GL's (0,0,0,0).
-  const std::vector<std::string> expected = {"glDisable",
-                                             "glClearColor",
-                                             "glClear",
-                                             "glEnable",
-                                             "glEnable",
-                                             "glMatrixMode",
-                                             "glLoadMatrixf",
-                                             "glMatrixMode",
-                                             "glEnable",
-                                             "glLoadMatrixf",
-                                             "glEnableClientState",
-                                             "glEnableClientState",
-                                             "glVertexPointer",
-                                             "glNormalPointer",
-                                             "glDrawElements",
-                                             "glFinish"};
+  const std::vector<std::string> expected = {
+      "glDisable", "glClearColor", "glClear", "glEnable", "glEnable", "glMatrixMode",
+      "glLoadMatrixf", "glMatrixMode", "glEnable", "glLoadMatrixf", "glEnableClientState",
+      "glEnableClientState",
+      // the sphere into three buffer objects, once
+      "glGenBuffers", "glGenBuffers", "glGenBuffers", "glBindBuffer", "glBufferData",
+      "glBindBuffer", "glBufferData", "glBindBuffer", "glBufferData", "glVertexPointer",
+      "glBindBuffer", "glNormalPointer", "glDrawElements", "glFinish"};
   EXPECT_EQ(callNames(drawn.trace), expected) << drawn.trace.listing();
   EXPECT_EQ(drawn.trace.calls[0].text(), "glDisable(GL_DITHER)");
   EXPECT_EQ(drawn.trace.calls[8].text(), "glEnable(GL_LIGHT0)");
@@ -281,6 +273,55 @@ TEST(GlMinimalState, SecondDrawIssuesOnlyChanges) {
             (std::vector<std::string>{"glClear", "glDrawElements", "glFinish"}))
       << second.trace.listing();
   EXPECT_EQ(pixels(*backend), firstImage);
+}
+
+// Meshes live in buffer objects: filled on the first draw, bound (not sent again) on the next,
+// deleted when a frame no longer draws them; the images stay those of client arrays.
+TEST(GlMinimalState, MeshesAreUploadedOnceAndDeletedWhenNoLongerDrawn) {
+  scene::Scene s = defaultScene();
+  auto backend = makeBackend(32, 32);
+  ASSERT_TRUE(backend);
+  const scene::PreparedScene prepared = scene::prepare(s);
+  const DrawResult first = Driver(*backend).draw(s, prepared);
+  ASSERT_TRUE(first.ok()) << first.error;
+  EXPECT_EQ(first.trace.count("glBufferData"), 3u);
+  EXPECT_EQ(first.trace.bufferObjects,
+            (std::vector<std::string>{"positions0Buffer", "normals0Buffer", "indices0Buffer"}));
+  EXPECT_NE(first.trace.listing().find("glDrawElements(GL_TRIANGLES, 672, GL_UNSIGNED_INT, 0);"),
+            std::string::npos)
+      << first.trace.listing();
+  const std::vector<float> image = pixels(*backend);
+  const DrawResult again = Driver(*backend).draw(s, prepared);
+  ASSERT_TRUE(again.ok()) << again.error;
+  EXPECT_EQ(again.trace.count("glGenBuffers") + again.trace.count("glBufferData") +
+                again.trace.count("glBindBuffer"),
+            0u)
+      << again.trace.listing();
+  // Prepared again: equal contents, another mesh; its buffers are made, the old ones deleted.
+  const scene::PreparedScene other = scene::prepare(s);
+  const DrawResult third = Driver(*backend).draw(s, other);
+  ASSERT_TRUE(third.ok()) << third.error;
+  EXPECT_EQ(third.trace.count("glGenBuffers"), 3u);
+  EXPECT_EQ(third.trace.count("glBufferData"), 3u);
+  EXPECT_EQ(third.trace.count("glDeleteBuffers"), 3u);
+  EXPECT_EQ(pixels(*backend), image);
+  // From client memory (DrawOptions::bufferObjects false): no buffer calls, the same pixels.
+  auto plain = makeBackend(32, 32);
+  ASSERT_TRUE(plain);
+  DrawOptions client;
+  client.bufferObjects = false;
+  const DrawResult fromClient = Driver(*plain).draw(s, prepared, client);
+  ASSERT_TRUE(fromClient.ok()) << fromClient.error;
+  EXPECT_EQ(fromClient.trace.count("glBindBuffer") + fromClient.trace.count("glGenBuffers"), 0u)
+      << fromClient.trace.listing();
+  EXPECT_NE(fromClient.trace.listing().find("glVertexPointer(3, GL_FLOAT, 0, positions0);"),
+            std::string::npos);
+  EXPECT_EQ(pixels(*plain), image);
+  // The same context back to buffers: drawn from them again, the same pixels.
+  const DrawResult back = Driver(*plain).draw(s, prepared);
+  ASSERT_TRUE(back.ok()) << back.error;
+  EXPECT_EQ(back.trace.count("glBufferData"), 3u);
+  EXPECT_EQ(pixels(*plain), image);
 }
 
 // Bitwise equal float images.
