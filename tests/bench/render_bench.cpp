@@ -40,6 +40,29 @@ void report(benchmark::State& state, const Sides& s, const char* first, const ch
   state.counters["ratio_cpu"] = s.firstCpu > 0 ? s.secondCpu / s.firstCpu : 0;
 }
 
+// Runs first() then second() once an iteration, each timed (wall and CPU), the iteration's
+// time being both.
+template <class First, class Second>
+Sides interleave(benchmark::State& state, First&& first, Second&& second) {
+  Sides s;
+  for (auto _ : state) {
+    const double c0 = cpuNow(), t0 = now();
+    first();
+    const double c1 = cpuNow(), t1 = now();
+    second();
+    const double c2 = cpuNow(), t2 = now();
+    s.firstCpu += c1 - c0;
+    s.secondCpu += c2 - c1;
+    s.first += t1 - t0;
+    s.second += t2 - t1;
+    s.firstMin = std::min(s.firstMin, t1 - t0);
+    s.secondMin = std::min(s.secondMin, t2 - t1);
+    ++s.frames;
+    state.SetIterationTime(t2 - t0);
+  }
+  return s;
+}
+
 // GL (first) against the reference's fast path (second).
 void pair(benchmark::State& state, const scene::Scene& scene, int size, bool fast = true) {
   const scene::PreparedScene prepared = scene::prepare(scene, size, size);
@@ -55,23 +78,12 @@ void pair(benchmark::State& state, const scene::Scene& scene, int size, bool fas
     state.SkipWithError(out.error.c_str());
     return;
   }
-  Sides s;
-  for (auto _ : state) {
-    const double c0 = cpuNow(), t0 = now();
-    gl.draw();
-    const double c1 = cpuNow(), t1 = now();
-    reference::renderInto<float>(scene, prepared, options, out);
-    const double c2 = cpuNow(), t2 = now();
-    benchmark::DoNotOptimize(out.color.pixels.data());
-    s.firstCpu += c1 - c0;
-    s.secondCpu += c2 - c1;
-    s.first += t1 - t0;
-    s.second += t2 - t1;
-    s.firstMin = std::min(s.firstMin, t1 - t0);
-    s.secondMin = std::min(s.secondMin, t2 - t1);
-    ++s.frames;
-    state.SetIterationTime(t2 - t0);
-  }
+  const Sides s = interleave(
+      state, [&] { gl.draw(); },
+      [&] {
+        reference::renderInto<float>(scene, prepared, options, out);
+        benchmark::DoNotOptimize(out.color.pixels.data());
+      });
   report(state, s, "gl", "reference");
   const double triangles = double(triangleCount(prepared));
   state.counters["triangles"] = triangles;
@@ -112,22 +124,8 @@ void submission(benchmark::State& state, const scene::Scene& scene, int size) {
   GlFrame client(scene, prepared, false, false), buffers(scene, prepared, false, true);
   client.draw();  // shaders compiled, buffers filled: not timed
   buffers.draw();
-  Sides s;
-  for (auto _ : state) {
-    const double c0 = cpuNow(), t0 = now();
-    client.draw();
-    const double c1 = cpuNow(), t1 = now();
-    buffers.draw();
-    const double c2 = cpuNow(), t2 = now();
-    s.firstCpu += c1 - c0;
-    s.secondCpu += c2 - c1;
-    s.first += t1 - t0;
-    s.second += t2 - t1;
-    s.firstMin = std::min(s.firstMin, t1 - t0);
-    s.secondMin = std::min(s.secondMin, t2 - t1);
-    ++s.frames;
-    state.SetIterationTime(t2 - t0);
-  }
+  const Sides s = interleave(
+      state, [&] { client.draw(); }, [&] { buffers.draw(); });
   if (client.pixels() != buffers.pixels()) state.SkipWithError("the two submissions differ");
   report(state, s, "client", "buffers");
 }
@@ -140,22 +138,9 @@ void paths(benchmark::State& state, const scene::Scene& scene, int size) {
   reference::RenderOutput<float> a, b;
   reference::renderInto<float>(scene, prepared, scalar, a);
   reference::renderInto<float>(scene, prepared, fast, b);
-  Sides s;
-  for (auto _ : state) {
-    const double c0 = cpuNow(), t0 = now();
-    reference::renderInto<float>(scene, prepared, scalar, a);
-    const double c1 = cpuNow(), t1 = now();
-    reference::renderInto<float>(scene, prepared, fast, b);
-    const double c2 = cpuNow(), t2 = now();
-    s.firstCpu += c1 - c0;
-    s.secondCpu += c2 - c1;
-    s.first += t1 - t0;
-    s.second += t2 - t1;
-    s.firstMin = std::min(s.firstMin, t1 - t0);
-    s.secondMin = std::min(s.secondMin, t2 - t1);
-    ++s.frames;
-    state.SetIterationTime(t2 - t0);
-  }
+  const Sides s = interleave(
+      state, [&] { reference::renderInto<float>(scene, prepared, scalar, a); },
+      [&] { reference::renderInto<float>(scene, prepared, fast, b); });
   if (a.color.pixels != b.color.pixels) state.SkipWithError("the paths differ");
   report(state, s, "scalar", "fast");
 }
