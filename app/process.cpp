@@ -101,6 +101,12 @@ std::string parentOf(const std::string& path) {
   return slash == 0 ? "/" : path.substr(0, slash);
 }
 
+// Address space that loading the image module (OpenImageIO and its libraries) adds: VmSize
+// grew by 388 MiB when it loaded into a process holding lightlab's own libraries (Debian 12,
+// OpenImageIO 2.4.7), rounded up. Counted even where a command loaded it already: an
+// overestimate of a small, fixed part of the limit.
+constexpr double kImageModuleBytes = 400.0 * 1024 * 1024;
+
 std::string gib(double bytes) {
   char text[32];
   std::snprintf(text, sizeof text, "%.2f GiB", bytes / double(1u << 30));
@@ -163,11 +169,12 @@ std::string checkMemory(const std::string& what, int width, int height, double b
          << " pixels at " << bytesPerPixel << " bytes each)";
   rlimit limit{};
   if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
-    // What is mapped now (the libraries, llvmpipe's threads) counts against the limit too.
+    // What is mapped now (the libraries, llvmpipe's threads) counts against the limit too, and
+    // so does the image module, which loads only to write the result (image_module.h).
     std::uint64_t pages = 0;
     std::ifstream statm("/proc/self/statm");
     statm >> pages;
-    const double mapped = double(pages) * double(::sysconf(_SC_PAGESIZE));
+    const double mapped = double(pages) * double(::sysconf(_SC_PAGESIZE)) + kImageModuleBytes;
     const double left = double(limit.rlim_cur) - mapped;
     if (need > left) {
       reason << "; the address-space limit (ulimit -v) is " << gib(double(limit.rlim_cur))

@@ -1,8 +1,7 @@
 #include "image/image.h"
 
 #include "image/atomic_file.h"
-
-#include <OpenImageIO/imageio.h>
+#include "image/image_module.h"
 
 #include <unistd.h>
 #include <cerrno>
@@ -15,31 +14,51 @@
 namespace lightlab::image {
 namespace {
 
-std::string writeAtomic(const std::string& path, int width, int height, OIIO::TypeDesc type,
-                        const void* data, const Metadata& meta, bool linearFloat) {
+void appendText(void* context, const char* text) { *static_cast<std::string*>(context) += text; }
+
+std::string writeAtomic(const std::string& path, int width, int height, bool isFloat,
+                        const void* data, const Metadata& meta) {
   if (width <= 0 || height <= 0) return path + ": cannot write an empty image";
+  const ImageModule module;
+  if (!module.table()) return path + ": " + module.error();
+  std::vector<const char*> keys, values;
+  for (const auto& [key, value] : meta.attributes) {
+    keys.push_back(key.c_str());
+    values.push_back(value.c_str());
+  }
   const std::string tmp = temporaryPathFor(path);
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) return path + ": no writer for this extension (" + OIIO::geterror() + ")";
-  OIIO::ImageSpec spec(width, height, 4,
-                       linearFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", "Linear");  // values are linear, never sRGB-encoded
-  spec.attribute("Software", "lightlab");
-  for (const auto& [key, value] : meta.attributes) spec.attribute(key, value);
-  if (!out->open(tmp, spec)) {
-    std::string why = out->geterror();
-    std::remove(tmp.c_str());
-    return path + ": cannot open for writing (" + why + ")";
+  std::string why;
+  // The extension of `path` picks the writer; the temporary keeps it (atomic_file.h).
+  const LightlabImageStatus status =
+      module.table()->write(path.c_str(), tmp.c_str(), width, height, isFloat ? 1 : 0, data,
+                            keys.data(), values.data(), keys.size(), appendText, &why);
+  if (status == LIGHTLAB_IMAGE_OK) return commitTemporary(tmp, path);
+  std::remove(tmp.c_str());
+  switch (status) {
+    case LIGHTLAB_IMAGE_NO_WRITER:
+      return path + ": no writer for this extension (" + why + ")";
+    case LIGHTLAB_IMAGE_CANNOT_OPEN:
+      return path + ": cannot open for writing (" + why + ")";
+    default:
+      return path + ": write failed (" + why + ")";
   }
-  bool ok = out->write_image(type, data);
-  std::string why = ok ? "" : out->geterror();
-  ok = out->close() && ok;
-  if (!ok) {
-    if (why.empty()) why = out->geterror();
-    std::remove(tmp.c_str());
-    return path + ": write failed (" + why + ")";
-  }
-  return commitTemporary(tmp, path);
+}
+
+// The read buffer (ImageModule's allocate callback): all of the file's channels, interleaved.
+struct ReadBuffer {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<float> raw;
+};
+
+float* allocateRead(void* context, int width, int height, int channels) {
+  auto* buffer = static_cast<ReadBuffer*>(context);
+  buffer->width = width;
+  buffer->height = height;
+  buffer->channels = channels;
+  buffer->raw.assign(std::size_t(width) * std::size_t(height) * std::size_t(channels), 0.0f);
+  return buffer->raw.data();
 }
 
 }  // namespace
@@ -58,15 +77,13 @@ Image8 quantize(const Image& image) {
 std::string writeExr(const std::string& path, const Image& image, const Metadata& meta) {
   if (image.pixels.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
     return path + ": image buffer does not match its size";
-  return writeAtomic(path, image.width, image.height, OIIO::TypeDesc::FLOAT, image.pixels.data(),
-                     meta, true);
+  return writeAtomic(path, image.width, image.height, true, image.pixels.data(), meta);
 }
 
 std::string writePng(const std::string& path, const Image8& image, const Metadata& meta) {
   if (image.pixels.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
     return path + ": image buffer does not match its size";
-  return writeAtomic(path, image.width, image.height, OIIO::TypeDesc::UINT8, image.pixels.data(),
-                     meta, false);
+  return writeAtomic(path, image.width, image.height, false, image.pixels.data(), meta);
 }
 
 std::string writePng(const std::string& path, const Image& image, const Metadata& meta) {
@@ -75,34 +92,42 @@ std::string writePng(const std::string& path, const Image& image, const Metadata
 
 ReadResult read(const std::string& path) {
   ReadResult result;
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    result.error = path + ": cannot read (" + OIIO::geterror() + ")";
+  const ImageModule module;
+  if (!module.table()) {
+    result.error = path + ": " + module.error();
     return result;
   }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1) {
-    result.error = path + ": empty image";
-    return result;
+  ReadBuffer buffer;
+  std::string why;
+  switch (module.table()->read(path.c_str(), allocateRead, &buffer, appendText, &why)) {
+    case LIGHTLAB_IMAGE_OK:
+      break;
+    case LIGHTLAB_IMAGE_CANNOT_READ:
+      result.error = path + ": cannot read (" + why + ")";
+      return result;
+    case LIGHTLAB_IMAGE_EMPTY:
+      result.error = path + ": empty image";
+      return result;
+    case LIGHTLAB_IMAGE_NO_MEMORY:
+      result.error = path + ": read failed (no memory for its pixels)";
+      return result;
+    default:
+      result.error = path + ": read failed (" + why + ")";
+      return result;
   }
-  std::vector<float> raw(std::size_t(spec.width) * std::size_t(spec.height) *
-                         std::size_t(spec.nchannels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, raw.data())) {
-    result.error = path + ": read failed (" + in->geterror() + ")";
-    return result;
-  }
-  Image img(spec.width, spec.height);
-  for (std::size_t p = 0; p < std::size_t(spec.width) * std::size_t(spec.height); ++p) {
-    const float* src = &raw[p * std::size_t(spec.nchannels)];
+  const std::size_t channels = std::size_t(buffer.channels);
+  Image img(buffer.width, buffer.height);
+  for (std::size_t p = 0; p < std::size_t(buffer.width) * std::size_t(buffer.height); ++p) {
+    const float* src = &buffer.raw[p * channels];
     float* dst = &img.pixels[p * 4];
-    if (spec.nchannels >= 3) {
+    if (channels >= 3) {
       dst[0] = src[0];
       dst[1] = src[1];
       dst[2] = src[2];
     } else {
       dst[0] = dst[1] = dst[2] = src[0];
     }
-    dst[3] = spec.nchannels == 4 ? src[3] : (spec.nchannels == 2 ? src[1] : 1.0f);
+    dst[3] = channels == 4 ? src[3] : (channels == 2 ? src[1] : 1.0f);
   }
   result.image = std::move(img);
   return result;

@@ -1,0 +1,71 @@
+// The only code that includes OpenImageIO: built as the module lightlab_image_oiio, which
+// image.cpp loads on demand (image_module.h). Its one exported symbol is the entry table.
+#include "image/image_module_abi.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <string>
+
+namespace {
+
+void tell(LightlabImageTextSink why, void* context, const std::string& text) {
+  if (why) why(context, text.c_str());
+}
+
+LightlabImageStatus writeImage(const char* formatPath, const char* openPath, int width, int height,
+                               int isFloat, const void* pixels, const char* const* keys,
+                               const char* const* values, size_t attributeCount,
+                               LightlabImageTextSink why, void* whyContext) {
+  auto out = OIIO::ImageOutput::create(formatPath);
+  if (!out) {
+    tell(why, whyContext, OIIO::geterror());
+    return LIGHTLAB_IMAGE_NO_WRITER;
+  }
+  const OIIO::TypeDesc type = isFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
+  OIIO::ImageSpec spec(width, height, 4, type);
+  spec.attribute("oiio:ColorSpace", "Linear");  // values are linear, never sRGB-encoded
+  spec.attribute("Software", "lightlab");
+  for (size_t i = 0; i < attributeCount; ++i) spec.attribute(keys[i], values[i]);
+  if (!out->open(openPath, spec)) {
+    tell(why, whyContext, out->geterror());
+    return LIGHTLAB_IMAGE_CANNOT_OPEN;
+  }
+  bool ok = out->write_image(type, pixels);
+  std::string reason = ok ? "" : out->geterror();
+  ok = out->close() && ok;
+  if (!ok) {
+    tell(why, whyContext, reason.empty() ? out->geterror() : reason);
+    return LIGHTLAB_IMAGE_WRITE_FAILED;
+  }
+  return LIGHTLAB_IMAGE_OK;
+}
+
+LightlabImageStatus readImage(const char* path, LightlabImageAllocate allocate,
+                              void* allocateContext, LightlabImageTextSink why, void* whyContext) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    tell(why, whyContext, OIIO::geterror());
+    return LIGHTLAB_IMAGE_CANNOT_READ;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1) return LIGHTLAB_IMAGE_EMPTY;
+  float* pixels = allocate(allocateContext, spec.width, spec.height, spec.nchannels);
+  if (!pixels) return LIGHTLAB_IMAGE_NO_MEMORY;
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels)) {
+    tell(why, whyContext, in->geterror());
+    return LIGHTLAB_IMAGE_READ_FAILED;
+  }
+  return LIGHTLAB_IMAGE_OK;
+}
+
+const char* libraryVersion() { return OIIO_VERSION_STRING; }
+
+constexpr LightlabImageModule kModule = {LIGHTLAB_IMAGE_MODULE_VERSION, writeImage, readImage,
+                                         libraryVersion};
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) const LightlabImageModule*
+lightlab_image_module() {
+  return &kModule;
+}
