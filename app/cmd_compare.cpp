@@ -16,6 +16,7 @@ struct CompareArgs {
   std::string scene, out = "compare", driver = "llvmpipe", size;
   std::vector<std::string> levels;
   std::string probeIn, probeOut;  // internal: the child process of the probe level
+  std::size_t probeChunk = 0;     // internal: probes per chunk (tests force small chunks)
   bool noSoftpipe = false, noStability = false;
   std::string stabilityExpected;
 };
@@ -28,6 +29,7 @@ int runCompare(const CompareArgs& a) {
   o.outDir = a.out;
   o.levels = a.levels;
   o.driver = a.driver;
+  o.probeChunk = a.probeChunk;
   if (!a.size.empty()) {
     std::string error;
     if (!parseSize(a.size, o.width, o.height, error)) {
@@ -85,6 +87,7 @@ Runner addCompare(CLI::App& cmd) {
                  "known stability deviations (default: tests/expected_stability.json)");
   cmd.add_option("--probe-child-in", a->probeIn)->group("");
   cmd.add_option("--probe-child-out", a->probeOut)->group("");
+  cmd.add_option("--probe-chunk", a->probeChunk)->check(CLI::PositiveNumber)->group("");
   cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
       ->capture_default_str();

@@ -13,6 +13,7 @@
 #include "scene/prepared.h"
 
 #include <unistd.h>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -76,118 +77,236 @@ double heatScale(const compare::Comparison& c) {
   return worst > 0 ? worst : c.tolerance.threshold();
 }
 
-// The probes of the probe level: every interior pixel, at the reference's interpolated
-// eye-space position and normal there (the pixel centre), with its object and facing.
-struct Probes {
-  std::vector<std::uint32_t> objects;
-  std::vector<glm::vec3> positions, normals;
-  std::vector<glm::ivec2> pixels;
-  std::vector<std::uint8_t> back;
+// The probe file: every interior pixel's probe (the reference's interpolated eye-space position
+// and normal at the pixel centre, its object and facing), in chunks of at most `chunk` probes,
+// so that neither the parent nor a child holds them all. The probes are in GL's draw order of
+// probePoints — by (object, facing), then by pixel, rows first — so that probePointsInChunks
+// draws them as one probePoints call would.
+struct ProbeFileHeader {
+  std::uint64_t magic = 0x31424f52504c4c;  // "LLPROB1"
+  std::uint64_t probes = 0, chunk = 0;
 };
 
-Probes makeProbes(const scene::Scene& scene, const reference::RenderOutput<float>& surface,
-                  const std::vector<compare::PixelClass>& classes) {
-  Probes p;
-  for (int y = 0; y < surface.height; ++y)
-    for (int x = 0; x < surface.width; ++x) {
-      const std::size_t i = surface.index(x, y);
-      if (classes[i] != compare::PixelClass::Interior) continue;
-      p.objects.push_back(std::uint32_t(surface.object[i]));
-      p.positions.push_back(surface.eyePosition[i]);
-      p.normals.push_back(surface.eyeNormal[i]);
-      p.pixels.emplace_back(x, y);
-      p.back.push_back(scene.model.twoSide && !surface.frontFacing[i]);
-    }
-  return p;
-}
-
-// The reference's equation at the probes: primary + secondary, as the fragment adds them.
-std::vector<glm::vec4> referenceAtProbes(const scene::Scene& scene,
-                                         const scene::PreparedScene& prepared, const Probes& p) {
-  std::vector<glm::vec4> out(p.positions.size());
-  std::vector<std::optional<reference::Lighting<float>>> lighting(scene.objects.size());
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    auto& l = lighting[p.objects[i]];
-    if (!l) l.emplace(reference::makeSetup<float>(scene, prepared, p.objects[i]));
-    // GL_NORMALIZE normalizes the given normal on GL's side; the reference does the same.
-    glm::vec3 n = p.normals[i];
-    if (scene.render.normalize == scene::NormalMode::Normalize) n = reference::normalizeVector(n);
-    const auto c = l->shade(glm::vec4(p.positions[i], 1.0f), n, p.back[i] != 0);
-    out[i] = glm::vec4(glm::vec3(c.primary) + glm::vec3(c.secondary), c.primary.a);
-  }
-  return out;
-}
-
-// Probe colours laid out as an image (the probe's pixel), and their classes: interior where the
-// probe landed on its own pixel, coverage mismatch where it did not (counted, not judged).
-void probeImages(const std::vector<glm::vec4>& gl, const std::vector<std::uint8_t>& landed,
-                 const std::vector<glm::vec4>& ref, const Probes& p, int w, int h,
-                 image::Image& glImage, image::Image& refImage,
-                 std::vector<compare::PixelClass>& classes) {
-  glImage = image::Image(w, h);
-  refImage = image::Image(w, h);
-  classes.assign(std::size_t(w) * std::size_t(h), compare::PixelClass::Background);
-  for (std::size_t i = 0; i < p.pixels.size(); ++i) {
-    const int x = p.pixels[i].x, y = p.pixels[i].y;
-    const std::size_t k = std::size_t(y) * std::size_t(w) + std::size_t(x);
-    classes[k] = landed[i] ? compare::PixelClass::Interior : compare::PixelClass::CoverageMismatch;
-    for (int c = 0; c < 4; ++c) {
-      glImage.at(x, y)[c] = gl[i][c];
-      refImage.at(x, y)[c] = ref[i][c];
-    }
-  }
-}
-
-std::string runProbes(const scene::Scene& scene, const scene::PreparedScene& prepared,
-                      const std::string& driver, const std::vector<std::uint32_t>& objects,
-                      const std::vector<glm::vec3>& positions,
-                      const std::vector<glm::vec3>& normals, const std::vector<glm::ivec2>& pixels,
-                      const std::vector<std::uint8_t>& back, std::vector<glm::vec4>& colors,
-                      std::vector<std::uint8_t>& landed) {
-  auto created = gl::createBackend(
-      {gl::BackendKind::OSMesa, driver, prepared.width, prepared.height, gl::PixelFormat::RGBA32F});
-  if (!created.backend) return created.error;
-  gl::ProbeResult r =
-      gl::probePoints(*created.backend, scene, prepared, objects, positions, normals, pixels, back);
-  if (!r.ok()) return r.error;
-  colors = std::move(r.colors);
-  landed = std::move(r.landed);
-  return {};
-}
-
-// The probe file between a parent and its child process: the probes in, the colours out.
 template <class V>
-void writeVector(std::ofstream& f, const std::vector<V>& v) {
+void writeVector(std::ostream& f, const std::vector<V>& v) {
   const std::uint64_t n = v.size();
   f.write(reinterpret_cast<const char*>(&n), sizeof n);
   f.write(reinterpret_cast<const char*>(v.data()), std::streamsize(n * sizeof(V)));
 }
 template <class V>
-bool readVector(std::ifstream& f, std::vector<V>& v) {
+bool readVector(std::istream& f, std::vector<V>& v) {
   std::uint64_t n = 0;
   if (!f.read(reinterpret_cast<char*>(&n), sizeof n) || n > (std::uint64_t(1) << 28)) return false;
   v.resize(n);
   return bool(f.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(V))));
 }
 
+// Bytes of a full chunk in the probe file: five length fields, then per probe object (4),
+// position and normal (12 each), pixel (8) and facing (1).
+std::uint64_t chunkBytes(std::uint64_t probes) { return 5 * 8 + probes * (4 + 12 + 12 + 8 + 1); }
+
+std::string writeProbeFile(const fs::path& path, const scene::Scene& scene,
+                           const reference::RenderOutput<float>& surface,
+                           const std::vector<compare::PixelClass>& classes, std::size_t chunk) {
+  auto groupOf = [&](std::size_t i) {
+    return std::size_t(surface.object[i]) * 2 +
+           (scene.model.twoSide && !surface.frontFacing[i] ? 1 : 0);
+  };
+  std::vector<std::uint64_t> perGroup(scene.objects.size() * 2, 0);
+  ProbeFileHeader header;
+  header.chunk = chunk;
+  for (std::size_t i = 0; i < classes.size(); ++i)
+    if (classes[i] == compare::PixelClass::Interior) {
+      ++perGroup[groupOf(i)];
+      ++header.probes;
+    }
+  std::ofstream f(path, std::ios::binary);
+  f.write(reinterpret_cast<const char*>(&header), sizeof header);
+  gl::ProbeChunk c;
+  auto flush = [&] {
+    writeVector(f, c.objects);
+    writeVector(f, c.positions);
+    writeVector(f, c.normals);
+    writeVector(f, c.pixels);
+    writeVector(f, c.back);
+    c = {};
+  };
+  for (std::size_t g = 0; g < perGroup.size(); ++g) {
+    if (perGroup[g] == 0) continue;
+    for (int y = 0; y < surface.height; ++y)
+      for (int x = 0; x < surface.width; ++x) {
+        const std::size_t i = surface.index(x, y);
+        if (classes[i] != compare::PixelClass::Interior || groupOf(i) != g) continue;
+        c.objects.push_back(std::uint32_t(surface.object[i]));
+        c.positions.push_back(surface.eyePosition[i]);
+        c.normals.push_back(surface.eyeNormal[i]);
+        c.pixels.emplace_back(x, y);
+        c.back.push_back(std::uint8_t(g % 2));
+        if (c.size() == chunk) flush();
+      }
+  }
+  if (c.size() > 0) flush();
+  return f ? std::string() : "cannot write " + path.string();
+}
+
+// Reads a probe file chunk by chunk (any chunk, any number of times).
+class ProbeFileReader {
+ public:
+  std::string open(const fs::path& path) {
+    path_ = path;
+    f_.open(path, std::ios::binary);
+    if (!f_.read(reinterpret_cast<char*>(&header_), sizeof header_) ||
+        header_.magic != ProbeFileHeader{}.magic || header_.chunk == 0)
+      return path.string() + ": not a probe file";
+    return {};
+  }
+  std::size_t probes() const { return std::size_t(header_.probes); }
+  std::size_t chunks() const {
+    return std::size_t((header_.probes + header_.chunk - 1) / header_.chunk);
+  }
+  std::string read(std::size_t k, gl::ProbeChunk& c) {
+    f_.clear();
+    f_.seekg(std::streamoff(sizeof header_ + k * chunkBytes(header_.chunk)));
+    const std::uint64_t expected =
+        std::min<std::uint64_t>(header_.chunk, header_.probes - k * header_.chunk);
+    if (!readVector(f_, c.objects) || !readVector(f_, c.positions) || !readVector(f_, c.normals) ||
+        !readVector(f_, c.pixels) || !readVector(f_, c.back) || c.size() != expected)
+      return path_.string() + ": chunk " + std::to_string(k) + " is not readable";
+    return {};
+  }
+
+ private:
+  fs::path path_;
+  std::ifstream f_;
+  ProbeFileHeader header_;
+};
+
+// GL's colours at the probes of inPath, on the process's `driver`, chunk by chunk to outPath
+// (per chunk: the colours, then the landings).
+std::string runProbesToFile(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                            const std::string& driver, const fs::path& inPath,
+                            const fs::path& outPath) {
+  ProbeFileReader in;
+  if (std::string e = in.open(inPath); !e.empty()) return e;
+  auto created = gl::createBackend(
+      {gl::BackendKind::OSMesa, driver, prepared.width, prepared.height, gl::PixelFormat::RGBA32F});
+  if (!created.backend) return created.error;
+  std::ofstream out(outPath, std::ios::binary);
+  const gl::ChunkedProbeResult r = gl::probePointsInChunks(
+      *created.backend, scene, prepared, in.chunks(),
+      [&](std::size_t k, gl::ProbeChunk& c) { return in.read(k, c); },
+      [&](std::size_t, const gl::ProbeChunk&, const std::vector<glm::vec4>& colors,
+          const std::vector<std::uint8_t>& landed) {
+        writeVector(out, colors);
+        writeVector(out, landed);
+        return out ? std::string() : "cannot write " + outPath.string();
+      });
+  if (!r.ok()) return r.error;
+  out.close();
+  return out ? std::string() : "cannot write " + outPath.string();
+}
+
+// A GL result file read in step with its probe file.
+class ProbeResultReader {
+ public:
+  explicit ProbeResultReader(const fs::path& path) : f_(path, std::ios::binary) {}
+  bool next(std::size_t probes, std::vector<glm::vec4>& colors, std::vector<std::uint8_t>& landed) {
+    return readVector(f_, colors) && readVector(f_, landed) && colors.size() == probes &&
+           landed.size() == probes;
+  }
+
+ private:
+  std::ifstream f_;
+};
+
+// The reference's equation at the probes (primary + secondary, as the fragment adds them), laid
+// out as an image at the probes' pixels.
+std::string referenceAtProbes(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                              ProbeFileReader& in, image::Image& ref) {
+  ref = image::Image(prepared.width, prepared.height);
+  std::vector<std::optional<reference::Lighting<float>>> lighting(scene.objects.size());
+  gl::ProbeChunk p;
+  for (std::size_t k = 0; k < in.chunks(); ++k) {
+    if (std::string e = in.read(k, p); !e.empty()) return e;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      auto& l = lighting[p.objects[i]];
+      if (!l) l.emplace(reference::makeSetup<float>(scene, prepared, p.objects[i]));
+      // GL_NORMALIZE normalizes the given normal on GL's side; the reference does the same.
+      glm::vec3 n = p.normals[i];
+      if (scene.render.normalize == scene::NormalMode::Normalize) n = reference::normalizeVector(n);
+      const auto c = l->shade(glm::vec4(p.positions[i], 1.0f), n, p.back[i] != 0);
+      const glm::vec4 v(glm::vec3(c.primary) + glm::vec3(c.secondary), c.primary.a);
+      float* px = ref.at(p.pixels[i].x, p.pixels[i].y);
+      for (int ch = 0; ch < 4; ++ch) px[ch] = v[ch];
+    }
+  }
+  return {};
+}
+
+// GL's probe colours laid out as an image (the probe's pixel), and their classes: interior where
+// the probe landed on its own pixel, coverage mismatch where it did not (counted, not judged).
+// False when the result file does not match the probes.
+bool probeImage(ProbeFileReader& in, const fs::path& results, int w, int h, image::Image& glImage,
+                std::vector<compare::PixelClass>& classes) {
+  glImage = image::Image(w, h);
+  classes.assign(std::size_t(w) * std::size_t(h), compare::PixelClass::Background);
+  ProbeResultReader r(results);
+  gl::ProbeChunk p;
+  std::vector<glm::vec4> colors;
+  std::vector<std::uint8_t> landed;
+  for (std::size_t k = 0; k < in.chunks(); ++k) {
+    if (!in.read(k, p).empty() || !r.next(p.size(), colors, landed)) return false;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const int x = p.pixels[i].x, y = p.pixels[i].y;
+      classes[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+          landed[i] ? compare::PixelClass::Interior : compare::PixelClass::CoverageMismatch;
+      for (int c = 0; c < 4; ++c) glImage.at(x, y)[c] = colors[i][c];
+    }
+  }
+  return true;
+}
+
+// The yardstick: how far two genuine GLs are apart on the same samples (both landed).
+double probeSpread(std::size_t chunks, const fs::path& a, const fs::path& b, ProbeFileReader& in) {
+  ProbeResultReader ra(a), rb(b);
+  gl::ProbeChunk p;
+  std::vector<glm::vec4> ca, cb;
+  std::vector<std::uint8_t> la, lb;
+  double spread = 0;
+  for (std::size_t k = 0; k < chunks; ++k) {
+    if (!in.read(k, p).empty() || !ra.next(p.size(), ca, la) || !rb.next(p.size(), cb, lb)) break;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (la[i] && lb[i])
+        for (int c = 0; c < 3; ++c)
+          spread = std::max(spread, double(std::fabs(ca[i][c] - cb[i][c])));
+  }
+  return spread;
+}
+
+// Files of the probe level in TMPDIR, named "lightlab-probes-<pid>-…" (process.cpp removes them
+// on a terminating signal), removed when the level ends however it ends.
+struct ProbeFiles {
+  fs::path in;
+  std::vector<fs::path> results;
+  ProbeFiles(const scene::Scene& scene, const std::vector<std::string>& drivers) {
+    const fs::path dir = fs::temp_directory_path();
+    const std::string tag = "lightlab-probes-" + std::to_string(::getpid()) + "-" + scene.name;
+    in = dir / (tag + ".in");
+    for (const auto& d : drivers) results.push_back(dir / (tag + "." + d + ".out"));
+  }
+  ~ProbeFiles() {
+    std::error_code ec;
+    fs::remove(in, ec);
+    for (const auto& r : results) fs::remove(r, ec);
+  }
+  ProbeFiles(const ProbeFiles&) = delete;
+  ProbeFiles& operator=(const ProbeFiles&) = delete;
+};
+
 std::string runProbesInChild(const std::string& exe, const scene::Scene& scene,
                              const scene::PreparedScene& prepared, const std::string& driver,
-                             const Probes& p, std::vector<glm::vec4>& colors,
-                             std::vector<std::uint8_t>& landed) {
+                             const fs::path& in, const fs::path& outFile) {
   // OSMesa reads GALLIUM_DRIVER once per process: another driver needs another process.
-  const fs::path dir = fs::temp_directory_path();
-  const std::string tag = std::to_string(::getpid()) + "-" + scene.name;
-  const fs::path in = dir / ("lightlab-probes-" + tag + ".in"),
-                 outFile = dir / ("lightlab-probes-" + tag + ".out");
-  {
-    std::ofstream f(in, std::ios::binary);
-    writeVector(f, p.objects);
-    writeVector(f, p.positions);
-    writeVector(f, p.normals);
-    writeVector(f, p.pixels);
-    writeVector(f, p.back);
-    if (!f) return "cannot write " + in.string();
-  }
   auto quote = [](const std::string& a) {
     std::string q = "'";
     for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -202,18 +321,9 @@ std::string runProbesInChild(const std::string& exe, const scene::Scene& scene,
                           " --probe-child-in " + quote(in.string()) + " --probe-child-out " +
                           quote(outFile.string()) + " >/dev/null";
   const int status = std::system(cmd.c_str());
-  std::error_code ec;
-  fs::remove(in, ec);
-  if (status != 0) {
-    fs::remove(outFile, ec);
+  if (status != 0)
     return "the " + driver + " child process failed (status " + std::to_string(status) + ")";
-  }
-  std::ifstream f(outFile, std::ios::binary);
-  const bool ok = readVector(f, colors) && readVector(f, landed) &&
-                  colors.size() == p.pixels.size() && landed.size() == p.pixels.size();
-  f.close();
-  fs::remove(outFile, ec);
-  return ok ? std::string() : "the " + driver + " child process wrote no usable result";
+  return {};
 }
 
 }  // namespace
@@ -230,10 +340,13 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
   }
   const compare::EquationProfile profile = compare::profileOf(sceneIn);
   const scene::PreparedScene prepared = scene::prepare(sceneIn, options.width, options.height);
-  // Measured: `lightlab compare watt-kd-ks --size 4096x4096` peaks at 3.59 GB in this process
-  // (214 bytes a pixel, every level; docs/performance.md, target 5); 240 leaves headroom.
+  // Measured (docs/performance.md, target 5): `lightlab compare watt-kd-ks --size 4096x4096`
+  // peaks at 1,151,528 KiB summed over the process tree (the softpipe child 922,748 KiB while
+  // this process holds 225,692), 70.3 bytes a pixel with every fixed cost in it; this process
+  // alone 1,082,392 KiB, in the GL float render. 80 leaves 14 % headroom and stays above
+  // glBytesPerPixel(true) (68, the GL float render's own check, process.cpp).
   if (std::string memory =
-          checkMemory("compare (every level)", prepared.width, prepared.height, 240.0);
+          checkMemory("compare (every level)", prepared.width, prepared.height, 80.0);
       !memory.empty()) {
     out.error = memory;
     out.exitCode = kExitBadInput;
@@ -275,12 +388,11 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
   const bool phong = sceneIn.render.shade == scene::Shade::Phong;
   if (phong) ro.shade = scene::Shade::Smooth;
   const bool probes = wants(options, "probe");
-  ro.keepSurface = probes && !phong;  // a phong scene's probes need the Phong surface (below)
   // Only the buffers read below (docs/performance.md, target 5: at 4096² each float RGBA
-  // buffer is 256 MiB): the image, the coverage (object), and for the probes the facing and
-  // the surface; not the colour in T, the triangle ids or the depth.
+  // buffer is 256 MiB): the image and the coverage (object); not the colour in T, the triangle
+  // ids or the depth. The probes' surface is rendered at the probe level, once the raster
+  // levels' buffers are gone.
   ro.buffers = reference::RenderBuffers::imageAndCoverage();
-  ro.buffers.frontFacing = ro.buffers.surface = ro.keepSurface;
   t0 = Clock::now();
   reference::RenderOutput<float> ref = reference::render<float>(sceneIn, prepared, ro);
   const double refFloatSeconds = since(t0);
@@ -293,6 +405,8 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
   for (std::size_t i = 0; i < coverage.reference.size(); ++i)
     coverage.reference[i] = ref.object[i] != reference::kNoObject;
   const std::vector<compare::PixelClass> classes = compare::classify(coverage);
+  coverage = {};
+  ref.object = {};
   out.coverageMismatches = std::size_t(
       std::count(classes.begin(), classes.end(), compare::PixelClass::CoverageMismatch));
 
@@ -316,6 +430,9 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
       }
     out.levels.push_back(std::move(l));
   }
+  // Every level below draws its own: the float images go before they do.
+  glFloat.color = {};
+  ref = {};
 
   if (wants(options, "raster-rgba8")) {
     t0 = Clock::now();
@@ -412,58 +529,80 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
   }
 
   if (probes) {
-    reference::RenderOutput<float> phongSurface;
-    const reference::RenderOutput<float>* surface = &ref;
-    if (phong) {
-      reference::RenderOptions rp = ro;
-      rp.shade = scene::Shade::Phong;
-      rp.keepSurface = true;
-      rp.buffers.frontFacing = rp.buffers.surface = true;
-      phongSurface = reference::render<float>(sceneIn, prepared, rp);
-      surface = &phongSurface;
-    }
-    const Probes p = makeProbes(sceneIn, *surface, classes);
-    // The surface is in the probes now: its buffers go before GL draws them.
-    phongSurface = {};
-    ref.eyePosition = {};
-    ref.eyeNormal = {};
-    ref.frontFacing = {};
-    t0 = Clock::now();
-    const std::vector<glm::vec4> refAt = referenceAtProbes(sceneIn, prepared, p);
-    const double refSeconds = since(t0);
     std::vector<std::string> drivers = {options.driver};
     if (options.driver == "llvmpipe" && !options.probeChildExe.empty())
       drivers.push_back("softpipe");
-    std::vector<std::vector<glm::vec4>> glAt;
-    std::vector<std::vector<std::uint8_t>> landedAt;
-    for (const auto& driver : drivers) {
-      std::vector<glm::vec4> colors;
-      std::vector<std::uint8_t> landed;
-      double glSeconds = 0;
-      std::string error;
-      t0 = Clock::now();
-      if (driver == options.driver)
-        error = runProbes(sceneIn, prepared, driver, p.objects, p.positions, p.normals, p.pixels,
-                          p.back, colors, landed);
-      else
-        error =
-            runProbesInChild(options.probeChildExe, sceneIn, prepared, driver, p, colors, landed);
-      glSeconds = since(t0);
-      if (!error.empty()) {
-        out.error = "probe (" + driver + "): " + error;
+    const ProbeFiles files(sceneIn, drivers);
+    {
+      // The surface the probes sit on: the raster render's, or for a phong scene the Phong one.
+      reference::RenderOptions rp = ro;
+      if (phong) rp.shade = scene::Shade::Phong;
+      rp.keepSurface = true;
+      rp.buffers.frontFacing = rp.buffers.surface = true;
+      const reference::RenderOutput<float> surface =
+          reference::render<float>(sceneIn, prepared, rp);
+      if (!surface.error.empty()) {
+        out.error = "reference: " + surface.error;
         out.exitCode = kExitFailed;
         return out;
       }
-      image::Image gi, ri;
+      const std::size_t chunk = options.probeChunk > 0 ? options.probeChunk : kProbeChunk;
+      if (auto e = writeProbeFile(files.in, sceneIn, surface, classes, chunk); !e.empty()) {
+        out.error = "probe (" + options.driver + "): " + e;
+        out.exitCode = kExitFailed;
+        return out;
+      }
+    }
+    ProbeFileReader in;
+    if (auto e = in.open(files.in); !e.empty()) {
+      out.error = "probe (" + options.driver + "): " + e;
+      out.exitCode = kExitFailed;
+      return out;
+    }
+    // GL at the probes, every driver, before any probe image exists: the child first, while
+    // this process holds no image; its error, if any, is reported where its level stands.
+    std::vector<std::string> errors(drivers.size());
+    std::vector<double> glSeconds(drivers.size(), 0.0);
+    for (std::size_t d = drivers.size(); d-- > 0;) {
+      t0 = Clock::now();
+      errors[d] = drivers[d] == options.driver
+                      ? runProbesToFile(sceneIn, prepared, drivers[d], files.in, files.results[d])
+                      : runProbesInChild(options.probeChildExe, sceneIn, prepared, drivers[d],
+                                         files.in, files.results[d]);
+      glSeconds[d] = since(t0);
+    }
+    t0 = Clock::now();
+    image::Image ri;
+    if (auto e = referenceAtProbes(sceneIn, prepared, in, ri); !e.empty()) {
+      out.error = "probe (" + options.driver + "): " + e;
+      out.exitCode = kExitFailed;
+      return out;
+    }
+    const double refSeconds = since(t0);
+    for (std::size_t d = 0; d < drivers.size(); ++d) {
+      const std::string& driver = drivers[d];
+      if (!errors[d].empty()) {
+        out.error = "probe (" + driver + "): " + errors[d];
+        out.exitCode = kExitFailed;
+        return out;
+      }
+      image::Image gi;
       std::vector<compare::PixelClass> pc;
-      probeImages(colors, landed, refAt, p, prepared.width, prepared.height, gi, ri, pc);
+      if (!probeImage(in, files.results[d], prepared.width, prepared.height, gi, pc)) {
+        out.error =
+            "probe (" + driver + "): " +
+            (driver == options.driver ? "cannot read " + files.results[d].string()
+                                      : "the " + driver + " child process wrote no usable result");
+        out.exitCode = kExitFailed;
+        return out;
+      }
       compare::LevelResult l;
       l.level = "probe-" + driver;
       l.what = "GL " + driver + "'s equation at one GL_POINT per interior pixel (the reference's " +
                (phong ? "Phong-interpolated" : "interpolated") +
                " eye position and normal) against the reference's equation at the same inputs";
       l.comparison = compare::compareImages(gi, ri, pc, compare::probeTolerance(profile), 1.0);
-      l.glSeconds = glSeconds;
+      l.glSeconds = glSeconds[d];
       l.referenceSeconds = refSeconds;
       l.heatmapScale = heatScale(l.comparison);
       if (options.writeImages)
@@ -474,18 +613,9 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
           return out;
         }
       out.levels.push_back(std::move(l));
-      glAt.push_back(std::move(colors));
-      landedAt.push_back(std::move(landed));
     }
-    if (glAt.size() == 2) {
-      // The yardstick: how far two genuine GLs are apart on the same samples.
-      double spread = 0;
-      for (std::size_t i = 0; i < p.pixels.size(); ++i)
-        if (landedAt[0][i] && landedAt[1][i])
-          for (int c = 0; c < 3; ++c)
-            spread = std::max(spread, double(std::fabs(glAt[0][i][c] - glAt[1][i][c])));
-      out.probeSpread = spread;
-    }
+    if (drivers.size() == 2)
+      out.probeSpread = probeSpread(in.chunks(), files.results[0], files.results[1], in);
   }
   out.exitCode = out.pass() ? kExitOk : kExitFailed;
   return out;
@@ -494,25 +624,11 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
 int runProbeChild(const scene::Scene& scene, int width, int height, const std::string& driver,
                   const std::string& inPath, const std::string& outPath) {
   const scene::PreparedScene prepared = scene::prepare(scene, width, height);
-  Probes p;
-  std::ifstream in(inPath, std::ios::binary);
-  if (!readVector(in, p.objects) || !readVector(in, p.positions) || !readVector(in, p.normals) ||
-      !readVector(in, p.pixels) || !readVector(in, p.back)) {
-    std::cerr << "lightlab compare: error: " << inPath << ": not a probe file\n";
-    return kExitBadInput;
-  }
-  std::vector<glm::vec4> colors;
-  std::vector<std::uint8_t> landed;
-  if (auto e = runProbes(scene, prepared, driver, p.objects, p.positions, p.normals, p.pixels,
-                         p.back, colors, landed);
-      !e.empty()) {
+  if (auto e = runProbesToFile(scene, prepared, driver, inPath, outPath); !e.empty()) {
     std::cerr << "lightlab compare: error: probe (" << driver << "): " << e << "\n";
-    return kExitEnvironment;
+    return e.find("not a probe file") != std::string::npos ? kExitBadInput : kExitEnvironment;
   }
-  std::ofstream out(outPath, std::ios::binary);
-  writeVector(out, colors);
-  writeVector(out, landed);
-  return out ? kExitOk : kExitBadInput;
+  return kExitOk;
 }
 
 compare::Provenance provenanceOf(const gl::ContextInfo& context) {

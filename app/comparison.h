@@ -7,6 +7,7 @@
 #include "image/image.h"
 #include "scene/scene.h"
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,17 @@ struct CompareOptions {
   // This program's path, to run the probe level on softpipe in a child process (OSMesa picks
   // its driver once per process); empty: the probe level runs on `driver` only.
   std::string probeChildExe;
+  // Probes per chunk of the probe level (0: kProbeChunk); the results do not depend on it.
+  std::size_t probeChunk = 0;
 };
+
+// Probes held at once by the probe level, in the parent and in the child: a chunk costs about
+// 82 bytes a probe (the probe 37, GL's arrays of it 28, its colours and landings 17), so 2^20
+// probes are 82 MiB, a third of one 4096² float RGBA image (256 MiB) — small beside GL's own
+// buffers at that size (about 2.2 images for llvmpipe, measured); all the probes together
+// cost one byte each beyond that (gl::probePointsInChunks' landings). docs/performance.md,
+// target 5.
+constexpr std::size_t kProbeChunk = std::size_t(1) << 20;
 
 compare::SceneResult compareScene(const scene::Scene& scene, const CompareOptions& options);
 

@@ -1,6 +1,7 @@
 // Headless GL contexts. Public header: no GL header here (those stay in lib/gl's sources).
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,6 +66,12 @@ class Backend {
   virtual std::string readPixels(float* rgba) const = 0;
   // The colour buffer as 8-bit RGBA (float buffers quantized), row 0 at the top; as readPixels.
   virtual std::string readPixels8(unsigned char* rgba) const = 0;
+  // The colours of `count` pixels given as (x, y) pairs in `xy` (row 0 at the top, inside the
+  // buffer), 4 values each, exactly as readPixels / readPixels8 give them there. By default
+  // through a whole-buffer read; OSMesa picks them from its own buffer (no image-sized copy:
+  // the probe level reads its probes' pixels this way, docs/performance.md, target 5).
+  virtual std::string readPixelsAt(const int* xy, std::size_t count, float* rgba) const;
+  virtual std::string readPixels8At(const int* xy, std::size_t count, unsigned char* rgba) const;
   // True when the image is rasterized y-down: OSMesa's window-system buffer, an FBO under
   // glClipControl(GL_UPPER_LEFT) or drawn flipped (flipY); false for a plain y-up FBO. The
   // reference rasterizes the same way.

@@ -56,6 +56,38 @@ std::string parseFeedback(const float* data, std::size_t size, std::size_t first
   return {};
 }
 
+// What probePoints and probePointsInChunks refuse before any GL call; `first` is the index of
+// the first of these probes among all (messages name probes by that index).
+std::string checkProbes(const scene::Scene& scene, int width, int height,
+                        const std::vector<std::uint32_t>& objectIndices,
+                        const std::vector<glm::vec3>& eyePositions,
+                        const std::vector<glm::vec3>& eyeNormals,
+                        const std::vector<glm::ivec2>& pixels,
+                        const std::vector<std::uint8_t>& backFacing, std::size_t first) {
+  const std::size_t n = eyePositions.size();
+  if (objectIndices.size() != n || eyeNormals.size() != n || pixels.size() != n ||
+      (!backFacing.empty() && backFacing.size() != n))
+    return "probe arrays disagree: " + std::to_string(objectIndices.size()) + " objects, " +
+           std::to_string(n) + " positions, " + std::to_string(eyeNormals.size()) + " normals, " +
+           std::to_string(pixels.size()) + " pixels, " + std::to_string(backFacing.size()) +
+           " facings";
+  // Ids are index + 1 in four bytes; 0 is the cleared background.
+  if (first + n >= std::size_t(0xFFFFFFFFu))
+    return std::to_string(first + n) + " probes: at most 2^32 - 2 (ids in four bytes)";
+  for (std::size_t i = 0; i < n; ++i) {
+    if (objectIndices[i] >= scene.objects.size())
+      return "probe " + std::to_string(first + i) + " names object " +
+             std::to_string(objectIndices[i]) + ", the scene has " +
+             std::to_string(scene.objects.size());
+    const glm::ivec2 p = pixels[i];
+    if (p.x < 0 || p.y < 0 || p.x >= width || p.y >= height)
+      return "probe " + std::to_string(first + i) + " targets pixel (" + std::to_string(p.x) +
+             ", " + std::to_string(p.y) + "), outside the " + std::to_string(width) + "x" +
+             std::to_string(height) + " buffer";
+  }
+  return {};
+}
+
 }  // namespace
 
 FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
@@ -156,34 +188,9 @@ ProbeResult probePoints(Backend& backend, const scene::Scene& scene,
   ProbeResult result;
   const std::size_t n = eyePositions.size();
   const int width = backend.width(), height = backend.height();
-  if (objectIndices.size() != n || eyeNormals.size() != n || pixels.size() != n ||
-      (!backFacing.empty() && backFacing.size() != n)) {
-    result.error = "probe arrays disagree: " + std::to_string(objectIndices.size()) + " objects, " +
-                   std::to_string(n) + " positions, " + std::to_string(eyeNormals.size()) +
-                   " normals, " + std::to_string(pixels.size()) + " pixels, " +
-                   std::to_string(backFacing.size()) + " facings";
-    return result;
-  }
-  // Ids are index + 1 in four bytes; 0 is the cleared background.
-  if (n >= std::size_t(0xFFFFFFFFu)) {
-    result.error = std::to_string(n) + " probes: at most 2^32 - 2 (ids in four bytes)";
-    return result;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (objectIndices[i] >= scene.objects.size()) {
-      result.error = "probe " + std::to_string(i) + " names object " +
-                     std::to_string(objectIndices[i]) + ", the scene has " +
-                     std::to_string(scene.objects.size());
-      return result;
-    }
-    const glm::ivec2 p = pixels[i];
-    if (p.x < 0 || p.y < 0 || p.x >= width || p.y >= height) {
-      result.error = "probe " + std::to_string(i) + " targets pixel (" + std::to_string(p.x) +
-                     ", " + std::to_string(p.y) + "), outside the " + std::to_string(width) + "x" +
-                     std::to_string(height) + " buffer";
-      return result;
-    }
-  }
+  result.error = checkProbes(scene, width, height, objectIndices, eyePositions, eyeNormals, pixels,
+                             backFacing, 0);
+  if (!result.error.empty()) return result;
   DriverSession session(backend, result.trace, result.error, options);
   if (!session.begin(scene, prepared)) return result;
 
@@ -273,6 +280,148 @@ ProbeResult probePoints(Backend& backend, const scene::Scene& scene,
     result.landed[i] = result.landedAt[i] == pixels[i] ? 1 : 0;
     result.misses += result.landed[i] ? 0 : 1;
   }
+  return result;
+}
+
+ChunkedProbeResult probePointsInChunks(Backend& backend, const scene::Scene& scene,
+                                       const scene::PreparedScene& prepared, std::size_t chunkCount,
+                                       const ProbeChunkReader& read, const ProbeChunkWriter& write,
+                                       const DrawOptions& options) {
+  ChunkedProbeResult result;
+  const int width = backend.width(), height = backend.height();
+  DriverSession session(backend, result.trace, result.error, options);
+  if (!session.begin(scene, prepared)) return result;
+  Gl& gl = session.gl();
+  const glm::mat4 identity(1.0f);
+
+  // One chunk at a time: its probes, and the arrays GL draws them from (as probePoints lays
+  // them out: back-facing probes with the normal negated, ids = index among all + 1).
+  ProbeChunk chunk;
+  std::vector<float> positions, normals;
+  std::vector<std::uint8_t> ids;
+  auto groupOf = [&](std::size_t i) {
+    return std::uint64_t(chunk.objects[i]) * 2 + (!chunk.back.empty() && chunk.back[i] ? 1 : 0);
+  };
+  auto load = [&](std::size_t k, std::size_t first) {
+    if (std::string e = read(k, chunk); !e.empty()) {
+      result.error = e;
+      return false;
+    }
+    result.error = checkProbes(scene, width, height, chunk.objects, chunk.positions, chunk.normals,
+                               chunk.pixels, chunk.back, first);
+    if (!result.error.empty()) return false;
+    const std::size_t n = chunk.size();
+    positions.resize(3 * n);
+    normals.resize(3 * n);
+    ids.resize(4 * n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const bool back = groupOf(j) % 2 == 1;
+      const glm::vec3 normal = back ? -chunk.normals[j] : chunk.normals[j];  // negation is exact
+      for (int c = 0; c < 3; ++c) {
+        positions[3 * j + c] = chunk.positions[j][c];
+        normals[3 * j + c] = normal[c];
+      }
+      const std::uint32_t id = std::uint32_t(first + j) + 1;
+      for (int c = 0; c < 4; ++c) ids[4 * j + c] = std::uint8_t((id >> (8 * c)) & 0xFFu);
+    }
+    return true;
+  };
+
+  // Id pass first: unlit, each probe's id as its colour, every chunk into the same buffer (no
+  // clear between them), in the given order; then each probe's landing, read at its pixel (one
+  // byte a probe is all that is kept between the passes).
+  session.viewportAndDither();
+  session.clear(glm::vec4(0.0f));
+  session.depthTest(false);
+  session.projection(true);
+  session.lighting(false);
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < chunkCount; ++k) {
+    if (!load(k, total)) return result;
+    session.pointArrays(positions.data(), normals.data(), ids.data(), "probe");
+    session.modelview(identity);
+    gl.drawPoints(0, GLsizei(chunk.size()));
+    if (!session.ok()) return result;
+    total += chunk.size();
+  }
+  session.finish();
+  if (!session.ok()) return result;
+  std::vector<std::uint8_t> landedAll(total), bytes;
+  total = 0;
+  for (std::size_t k = 0; k < chunkCount; ++k) {
+    if (std::string e = read(k, chunk); !e.empty()) {
+      result.error = e;
+      return result;
+    }
+    const std::size_t n = chunk.size();
+    bytes.resize(4 * n);
+    // A float buffer holds b / 255 as GL converted the normalized byte; readPixels8At rounds it
+    // back to b (any conversion error is far below half of 1/255).
+    if (std::string e = backend.readPixels8At(reinterpret_cast<const int*>(chunk.pixels.data()), n,
+                                              bytes.data());
+        !e.empty()) {
+      result.error = "reading the id pass back: " + e;
+      return result;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::uint8_t* b = &bytes[4 * j];
+      const std::uint32_t id = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 |
+                               std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+      landedAll[total + j] = id == std::uint32_t(total + j) + 1 ? 1 : 0;
+    }
+    total += n;
+  }
+
+  // Lit pass: the scene's lighting, drawn as the id pass was; each probe's colour is read where
+  // the last probe drawn on its pixel left it.
+  session.clear(scene.image.background);
+  session.lightModel();
+  session.lights();
+  total = 0;
+  for (std::size_t k = 0; k < chunkCount; ++k) {
+    if (!load(k, total)) return result;
+    const std::size_t n = chunk.size();
+    session.pointArrays(positions.data(), normals.data(), nullptr, "probe");
+    for (std::size_t first = 0; first < n && session.ok();) {
+      std::size_t last = first;
+      while (last < n && groupOf(last) == groupOf(first)) ++last;
+      const std::uint64_t group = groupOf(first);
+      session.objectState(std::size_t(group / 2), group % 2 == 1);
+      session.modelview(identity);
+      gl.drawPoints(GLint(first), GLsizei(last - first));
+      first = last;
+    }
+    if (!session.ok()) return result;
+    total += n;
+  }
+  session.finish();
+  if (!session.ok()) return result;
+  std::vector<glm::vec4> colors;
+  std::vector<std::uint8_t> landed;
+  total = 0;
+  for (std::size_t k = 0; k < chunkCount; ++k) {
+    if (std::string e = read(k, chunk); !e.empty()) {
+      result.error = e;
+      return result;
+    }
+    const std::size_t n = chunk.size();
+    colors.resize(n);
+    if (std::string e = backend.readPixelsAt(reinterpret_cast<const int*>(chunk.pixels.data()), n,
+                                             reinterpret_cast<float*>(colors.data()));
+        !e.empty()) {
+      result.error = "reading the lit pass back: " + e;
+      return result;
+    }
+    landed.assign(landedAll.begin() + std::ptrdiff_t(total),
+                  landedAll.begin() + std::ptrdiff_t(total + n));
+    for (std::size_t j = 0; j < n; ++j) result.misses += landed[j] ? 0 : 1;
+    if (std::string e = write(k, chunk, colors, landed); !e.empty()) {
+      result.error = e;
+      return result;
+    }
+    total += n;
+  }
+  result.probes = total;
   return result;
 }
 

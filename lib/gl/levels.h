@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -111,5 +112,46 @@ ProbeResult probePoints(
     const std::vector<std::uint32_t>& objectIndices, const std::vector<glm::vec3>& eyePositions,
     const std::vector<glm::vec3>& eyeNormals, const std::vector<glm::ivec2>& pixels,
     const std::vector<std::uint8_t>& backFacing = {}, const DrawOptions& options = {false});
+
+// --- (b) in chunks: any number of probes in bounded memory -------------------------------
+
+// A run of probes, as probePoints takes them (backFacing may be empty: none).
+struct ProbeChunk {
+  std::vector<std::uint32_t> objects;
+  std::vector<glm::vec3> positions, normals;
+  std::vector<glm::ivec2> pixels;
+  std::vector<std::uint8_t> back;
+  std::size_t size() const { return positions.size(); }
+};
+
+// Fills `chunk` with chunk `index` (0 ≤ index < chunkCount) and returns what failed, empty when
+// it could; called four times per chunk (each pass draws the chunk, then reads its pixels), so
+// it must give the same probes each time.
+using ProbeChunkReader = std::function<std::string(std::size_t index, ProbeChunk& chunk)>;
+// Takes chunk `index`'s results (colours and landings, in the chunk's order, as in
+// ProbeResult), once per chunk in order; returns what failed.
+using ProbeChunkWriter = std::function<std::string(std::size_t index, const ProbeChunk& chunk,
+                                                   const std::vector<glm::vec4>& colors,
+                                                   const std::vector<std::uint8_t>& landed)>;
+
+struct ChunkedProbeResult {
+  std::size_t probes = 0, misses = 0;
+  CallTrace trace;  // both passes, every call
+  std::string error;
+  bool ok() const { return error.empty(); }
+};
+
+// probePoints over the concatenation of `chunkCount` chunks, holding one chunk at a time (and
+// one byte a probe) instead of every probe and the buffer read back: each chunk's runs of equal
+// (object, facing) are drawn in the order given, into one buffer that no chunk clears, so every
+// pixel ends as the last probe drawn on it left it, as in one draw; the id pass comes first,
+// and each pass reads only its probes' pixels (Backend::readPixelsAt). No `image` is made. Colours
+// and landings are therefore those probePoints gives for the concatenation when it is ordered by
+// (object, facing) — probePoints' own draw order (it stable-sorts) — whatever the chunk sizes. Ids
+// are the index among all probes + 1 (at most 2^32 - 2 probes in all).
+ChunkedProbeResult probePointsInChunks(Backend& backend, const scene::Scene& scene,
+                                       const scene::PreparedScene& prepared, std::size_t chunkCount,
+                                       const ProbeChunkReader& read, const ProbeChunkWriter& write,
+                                       const DrawOptions& options = {false});
 
 }  // namespace lightlab::gl

@@ -101,7 +101,35 @@ class OSMesaBackend final : public Backend {
     return {};
   }
 
+  // As readPixels and readPixels8, pixel by pixel, from the buffer OSMesa draws into.
+  std::string readPixelsAt(const int* xy, std::size_t count, float* rgba) const override {
+    if (std::string error = finish(); !error.empty()) return error;
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t at = offsetOf(xy[2 * i], xy[2 * i + 1]);
+      if (format_ == PixelFormat::RGBA32F)
+        std::memcpy(rgba + 4 * i, floats_.data() + at, 4 * sizeof(float));
+      else
+        bytesToFloats(bytes_.data() + at, rgba + 4 * i, 4);
+    }
+    return {};
+  }
+
+  std::string readPixels8At(const int* xy, std::size_t count, unsigned char* rgba) const override {
+    if (std::string error = finish(); !error.empty()) return error;
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t at = offsetOf(xy[2 * i], xy[2 * i + 1]);
+      if (format_ == PixelFormat::RGBA8)
+        std::memcpy(rgba + 4 * i, bytes_.data() + at, 4);
+      else
+        quantizeToBytes(floats_.data() + at, rgba + 4 * i, 4);
+    }
+    return {};
+  }
+
  private:
+  std::size_t offsetOf(int x, int y) const {
+    return (std::size_t(y) * std::size_t(width_) + std::size_t(x)) * 4;
+  }
   std::size_t pixelCount() const { return std::size_t(width_) * std::size_t(height_); }
   // OSMesa copies its render into our buffer when the context is flushed.
   std::string finish() const {

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -203,6 +204,116 @@ TEST(GlProbe, EachProbeHasItsObjectsLightingAndFacing) {
   EXPECT_NEAR(result.colors[2].b, 0.5 + 0.04, 1e-6);        // front: a's grey, no emission
   // One draw per (object, facing) group in the lit pass, and one for the id pass.
   EXPECT_EQ(result.trace.count("glDrawArrays"), 4u);
+}
+
+// probePointsInChunks gives probePoints' colours and landings, bit for bit, whatever the chunk
+// size: probes of two objects and both facings, in probePoints' draw order (by object and
+// facing), with strays that land on another probe's pixel drawn before or after it — in
+// another chunk as soon as chunks are small — a probe drawn over, and one outside the view.
+TEST(GlProbe, ChunksGiveOneCallsColoursAndLandings) {
+  scene::Scene s = orthoScene();
+  s.model.twoSide = true;
+  scene::Object a = s.objects[0], b = a;
+  a.front.diffuse = {0.5f, 0.25f, 0.125f, 1.0f};
+  a.back = scene::Material{};
+  a.back->emission = {0.0f, 0.0f, 0.1f, 1.0f};
+  b.front.diffuse = {0.25f, 0.75f, 1.0f, 1.0f};
+  s.objects = {a, b};
+  const scene::PreparedScene prepared = scene::prepare(s);
+  auto backend = makeBackend(32, 32);
+  ASSERT_TRUE(backend);
+  const glm::vec3 n(0.0f, 0.6f, 0.8f);
+  Probes probes;
+  for (int y = 0; y < 32; y += 3)  // object 0, front
+    for (int x = 0; x < 32; x += 2) probes.add(0, centreOf(x, y), n, {x, y});
+  probes.add(0, centreOf(4, 3), n, {5, 3});         // stray: on (4, 3), drawn after its probe
+  probes.add(0, {-9.0f, 0.0f, -5.0f}, n, {1, 1});   // outside the view
+  probes.add(0, centreOf(1, 1), -n, {1, 1}, true);  // object 0, back
+  probes.add(0, centreOf(3, 1), -n, {3, 1}, true);
+  probes.add(0, centreOf(3, 1), -n, {3, 1}, true);  // draws over the previous one
+  probes.add(1, centreOf(6, 6), n, {7, 6});         // object 1, stray on (6, 6) of object 0
+  for (int x = 1; x < 32; x += 2) probes.add(1, centreOf(x, 7), n, {x, 7});
+  probes.add(1, centreOf(9, 7), n, {9, 8});  // stray: on (9, 7), drawn after its probe
+  const ProbeResult whole = probes.run(*backend, s, prepared);
+  ASSERT_TRUE(whole.ok()) << whole.error;
+  ASSERT_GE(whole.misses, 5u);  // the strays, the probe outside, the one drawn over …
+  const std::size_t total = probes.pixels.size();
+  for (std::size_t size :
+       {std::size_t(1), std::size_t(2), std::size_t(5), std::size_t(64), total}) {
+    const std::size_t chunks = (total + size - 1) / size;
+    std::vector<glm::vec4> colors;
+    std::vector<std::uint8_t> landed;
+    std::size_t reads = 0, written = 0;
+    const ChunkedProbeResult r = probePointsInChunks(
+        *backend, s, prepared, chunks,
+        [&](std::size_t k, ProbeChunk& c) {
+          ++reads;
+          const std::size_t first = k * size, last = std::min(total, first + size);
+          auto part = [&](const auto& v) {
+            return std::vector(v.begin() + std::ptrdiff_t(first), v.begin() + std::ptrdiff_t(last));
+          };
+          c = {part(probes.objects), part(probes.positions), part(probes.normals),
+               part(probes.pixels), part(probes.back)};
+          return std::string();
+        },
+        [&](std::size_t k, const ProbeChunk& c, const std::vector<glm::vec4>& cc,
+            const std::vector<std::uint8_t>& cl) {
+          EXPECT_EQ(k, written++);
+          EXPECT_EQ(cc.size(), c.size());
+          colors.insert(colors.end(), cc.begin(), cc.end());
+          landed.insert(landed.end(), cl.begin(), cl.end());
+          return std::string();
+        });
+    ASSERT_TRUE(r.ok()) << r.error;
+    EXPECT_EQ(reads, 4 * chunks);
+    EXPECT_EQ(r.probes, total);
+    EXPECT_EQ(r.misses, whole.misses) << size << " a chunk";
+    EXPECT_EQ(landed, whole.landed) << size << " a chunk";
+    ASSERT_EQ(colors.size(), total);
+    // Bit for bit: the same GL arithmetic on the same inputs, read where the same probe is.
+    EXPECT_EQ(std::memcmp(colors.data(), whole.colors.data(), total * sizeof(glm::vec4)), 0)
+        << size << " a chunk";
+  }
+  // The pixels read one by one are the whole buffer's there, float and 8-bit, through OSMesa's
+  // own buffer and through the default (a whole-buffer read).
+  std::vector<float> all(32 * 32 * 4);
+  std::vector<unsigned char> all8(all.size());
+  ASSERT_EQ(backend->readPixels(all.data()), "");
+  ASSERT_EQ(backend->readPixels8(all8.data()), "");
+  const std::vector<int> xy = {0, 0, 31, 0, 4, 3, 9, 7, 0, 31, 31, 31};
+  std::vector<float> at(24), atBase(24);
+  std::vector<unsigned char> at8(24), at8Base(24);
+  ASSERT_EQ(backend->readPixelsAt(xy.data(), 6, at.data()), "");
+  ASSERT_EQ(backend->Backend::readPixelsAt(xy.data(), 6, atBase.data()), "");
+  ASSERT_EQ(backend->readPixels8At(xy.data(), 6, at8.data()), "");
+  ASSERT_EQ(backend->Backend::readPixels8At(xy.data(), 6, at8Base.data()), "");
+  for (std::size_t i = 0; i < 6; ++i)
+    for (std::size_t c = 0; c < 4; ++c) {
+      const std::size_t k = (std::size_t(xy[2 * i + 1]) * 32 + std::size_t(xy[2 * i])) * 4 + c;
+      EXPECT_EQ(std::memcmp(&at[4 * i + c], &all[k], sizeof(float)), 0) << i;
+      EXPECT_EQ(std::memcmp(&atBase[4 * i + c], &all[k], sizeof(float)), 0) << i;
+      EXPECT_EQ(at8[4 * i + c], all8[k]) << i;
+      EXPECT_EQ(at8Base[4 * i + c], all8[k]) << i;
+    }
+  EXPECT_NE(all[(7 * 32 + 9) * 4], all[(0 * 32 + 1) * 4]);  // a probe, not the background
+
+  // What one chunk refuses names the probe by its index among all.
+  Probes bad = probes;
+  bad.objects[40] = 5;
+  const ChunkedProbeResult refused = probePointsInChunks(
+      *backend, s, prepared, 2,
+      [&](std::size_t k, ProbeChunk& c) {
+        const std::size_t first = k * 32, last = k == 0 ? 32 : total;
+        auto part = [&](const auto& v) {
+          return std::vector(v.begin() + std::ptrdiff_t(first), v.begin() + std::ptrdiff_t(last));
+        };
+        c = {part(bad.objects), part(bad.positions), part(bad.normals), part(bad.pixels),
+             part(bad.back)};
+        return std::string();
+      },
+      [](std::size_t, const ProbeChunk&, const std::vector<glm::vec4>&,
+         const std::vector<std::uint8_t>&) { return std::string(); });
+  EXPECT_NE(refused.error.find("probe 40 names object 5"), std::string::npos) << refused.error;
 }
 
 // The levels share the context's state with the Driver: after feedback and probes (lighting off,
