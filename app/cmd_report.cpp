@@ -5,6 +5,7 @@
 // Children, not calls: OSMesa picks its Gallium driver once per process, and each command sets
 // the process up (driver, LP_NUM_THREADS, signal cleanup) for itself.
 #include "common.h"
+#include "process.h"
 
 #include "builtin_scenes.h"
 #include "compare/report.h"
@@ -157,6 +158,7 @@ void runStage(Stage& st, const fs::path& out) {
     return;
   }
   st.started = true;
+  setChildProcess(pid);  // a SIGTERM to this process reaches the stage too
   if (!tty) {
     char buffer[4096];
     for (;;) {
@@ -175,6 +177,7 @@ void runStage(Stage& st, const fs::path& out) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  setChildProcess(0);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (WIFEXITED(status)) st.exitCode = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) st.signal = WTERMSIG(status);

@@ -81,8 +81,11 @@ void removeTemporariesIn(int dir, int depth) {
   }
 }
 
+volatile sig_atomic_t gChild = 0;  // setChildProcess: read by the handler
+
 extern "C" void onTerminatingSignal(int signal) {
   const int saved = errno;
+  if (const pid_t child = gChild; child > 0) ::kill(child, signal);  // async-signal-safe
   for (int i = 0; i < gPlaceCount; ++i) {
     const int dir = ::open(gPlaces[i].path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dir < 0) continue;
@@ -160,6 +163,8 @@ void installSignalCleanup(int argc, char** argv) {
   }
   std::signal(SIGXFSZ, SIG_IGN);
 }
+
+void setChildProcess(int pid) { gChild = pid; }
 
 std::string checkMemory(const std::string& what, int width, int height, double bytesPerPixel,
                         std::uint64_t fixedBytes) {

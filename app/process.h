@@ -17,6 +17,11 @@ namespace lightlab::app {
 // write over `ulimit -f` then fails with EFBIG and is reported with the file's name.
 void installSignalCleanup(int argc, char** argv);
 
+// The child process this one is waiting for (`report`'s stages), 0 for none. A terminating
+// signal caught by the handler above is passed on to it first, so that a SIGTERM sent to this
+// process alone (a CI runner, `timeout`) does not leave the child running on its own.
+void setChildProcess(int pid);
+
 // Bytes an operation over width × height pixels needs, at `bytesPerPixel` plus `fixedBytes`,
 // against what the process may still take: the address-space limit (RLIMIT_AS, less what is
 // mapped now) and the machine's available memory (MemAvailable + SwapFree). Empty when it
