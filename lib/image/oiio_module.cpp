@@ -25,6 +25,10 @@ LightlabImageStatus writeImage(const char* formatPath, const char* openPath, int
   OIIO::ImageSpec spec(width, height, 4, type);
   spec.attribute("oiio:ColorSpace", "Linear");  // values are linear, never sRGB-encoded
   spec.attribute("Software", "lightlab");
+  // The pixels are GL's colour buffer as it is, never premultiplied: without this OpenImageIO
+  // divides a PNG's colour by its alpha on writing ((0.2, 0.4, 0.6, 0.5) was stored as
+  // 101, 203, 255, 128 instead of GL's 51, 102, 153, 128).
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   for (size_t i = 0; i < attributeCount; ++i) spec.attribute(keys[i], values[i]);
   if (!out->open(openPath, spec)) {
     tell(why, whyContext, out->geterror());
@@ -42,7 +46,10 @@ LightlabImageStatus writeImage(const char* formatPath, const char* openPath, int
 
 LightlabImageStatus readImage(const char* path, LightlabImageAllocate allocate,
                               void* allocateContext, LightlabImageTextSink why, void* whyContext) {
-  auto in = OIIO::ImageInput::open(path);
+  // The file's values as they are (a PNG's are not multiplied by its alpha on reading).
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) {
     tell(why, whyContext, OIIO::geterror());
     return LIGHTLAB_IMAGE_CANNOT_READ;

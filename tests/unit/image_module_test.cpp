@@ -63,13 +63,17 @@ std::uint32_t bitsOf(float value) {
 }
 
 TEST_F(ImageModuleTest, PngRoundTripIsExact) {
-  // Opaque, as every render is: OpenImageIO associates a PNG's alpha on reading (and
-  // dissociates it on writing), so colour under an alpha below 255 comes back rounded.
+  // Every alpha, 0 and 1 included: a render's alpha is the material's diffuse alpha (or the
+  // background's), and the file holds GL's bytes as they are, not divided by their alpha
+  // (OpenImageIO's default for PNG: colour 51 under alpha 128 was stored as 101, and came
+  // back rounded).
   Image8 written(37, 23);  // odd sizes: no row padding hides a stride error
   for (int y = 0; y < written.height; ++y)
     for (int x = 0; x < written.width; ++x)
       for (int c = 0; c < 4; ++c)
-        written.at(x, y)[c] = c == 3 ? 255 : std::uint8_t((x * 7 + y * 13 + c * 61) & 255);
+        written.at(x, y)[c] = std::uint8_t((x * 7 + y * 13 + c * 61) & 255);
+  written.at(0, 0)[3] = 1;  // the harshest: any division by alpha saturates the colour
+  written.at(0, 0)[0] = 51;
   const std::string path = file("round.png");
   ASSERT_EQ(writePng(path, written, {{{"lightlab:scene", "round-trip"}}}), "");
   const ReadResult back = read(path);
