@@ -66,7 +66,8 @@ void expectIdentical(const RenderOutput<T>& a, const RenderOutput<T>& b, const s
     return at;
   };
   EXPECT_EQ(firstDifference<float>(a.color.pixels, b.color.pixels), std::size_t(-1))
-      << what << ": image, first at value " << firstDifference<float>(a.color.pixels, b.color.pixels);
+      << what << ": image, first at value "
+      << firstDifference<float>(a.color.pixels, b.color.pixels);
   EXPECT_EQ(a.color8.pixels, b.color8.pixels) << what << ": RGBA8";
   EXPECT_EQ(firstDifference<T>(a.colorT, b.colorT), std::size_t(-1))
       << what << ": colorT at " << where(firstDifference<T>(a.colorT, b.colorT));
@@ -224,8 +225,8 @@ TEST(FastPath, OptionsAndPrecisionsMatchTheScalarPath) {
         RenderOptions o;
         o.shade = shade;
         o.cull = cull;
-        const std::string what = "shade " + std::to_string(int(shade)) + " cull " +
-                                 std::to_string(int(cull));
+        const std::string what =
+            "shade " + std::to_string(int(shade)) + " cull " + std::to_string(int(cull));
         expectPathsAgree<float>(*s, p, o, what);
         o.keepSurface = true;
         o.depthTest = false;
@@ -388,8 +389,8 @@ TEST(BatchLighting, IsLightingShadeBitForBitOverRandomSetups) {
   for (int k = 0; k < kSetups; ++k) {
     const LightingSetup<float> setup = randomBatchSetup(r);
     const Lighting<float> lighting(setup);
-    std::vector<float> px(kPoints), py(kPoints), pz(kPoints), pw(kPoints), nx(kPoints),
-        ny(kPoints), nz(kPoints);
+    std::vector<float> px(kPoints), py(kPoints), pz(kPoints), pw(kPoints), nx(kPoints), ny(kPoints),
+        nz(kPoints);
     for (std::size_t i = 0; i < kPoints; ++i) {
       const float w = r.chance(0.1) ? r.uniform(0.5f, 2.0f) : 1.0f;  // w != 1 now and then
       px[i] = r.uniform(-5, 5) * w;
