@@ -34,6 +34,8 @@ find_package(glm REQUIRED)
 # OpenImageIO through pkg-config: Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4
 # as an include directory, and CMake refuses the target unless libopencv-dev (≈1 GB) is there.
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# stb_image_write encodes PNGs (lib/image/png.h); libstb-dev also serves Dear ImGui.
+pkg_check_modules(Stb REQUIRED IMPORTED_TARGET stb)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)

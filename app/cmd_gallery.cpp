@@ -145,7 +145,8 @@ int runGallery(const GalleryArgs& a) {
       continue;
     }
     const auto start = std::chrono::steady_clock::now();
-    GlRender r8 = renderGl(s, gl::PixelFormat::RGBA8, width, height, a.driver);
+    GlRender r8 = renderGl(s, gl::PixelFormat::RGBA8, width, height, a.driver,
+                           gl::BackendKind::OSMesa, -1, /*rgba8AsFloat=*/false);
     GlRender rf = r8.error.empty() ? renderGl(s, gl::PixelFormat::RGBA32F, width, height, a.driver)
                                    : GlRender{};
     e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

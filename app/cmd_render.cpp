@@ -84,7 +84,8 @@ int runRender(const RenderArgs& a) {
   selectDriver(a.driver);
   GlRender r = renderGl(
       *scene, png ? gl::PixelFormat::RGBA8 : gl::PixelFormat::RGBA32F, width, height, a.driver,
-      a.backend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa, a.eglDevice);
+      a.backend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa, a.eglDevice,
+      /*rgba8AsFloat=*/false);
   if (!r.error.empty()) {
     std::cerr << "lightlab render: error: " << r.error << "\n";
     return r.exitCode;

@@ -143,7 +143,8 @@ Progress::~Progress() {
 }
 
 GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, int height,
-                  const std::string& driver, gl::BackendKind backendKind, int eglDevice) {
+                  const std::string& driver, gl::BackendKind backendKind, int eglDevice,
+                  bool rgba8AsFloat) {
   GlRender out;
   if (auto refusals = scene::glRefusals(scene); !refusals.empty()) {
     out.error = "GL cannot render scene '" + scene.name + "' (target = \"reference\"):";
@@ -186,8 +187,11 @@ GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, 
     out.exitCode = kExitFailed;
     return out;
   }
-  out.color = image::Image(prepared.width, prepared.height);
-  std::string readError = backend.readPixels(out.color.pixels.data());
+  std::string readError;
+  if (format == gl::PixelFormat::RGBA32F || rgba8AsFloat) {
+    out.color = image::Image(prepared.width, prepared.height);
+    readError = backend.readPixels(out.color.pixels.data());
+  }
   if (readError.empty() && format == gl::PixelFormat::RGBA8) {
     out.color8 = image::Image8(prepared.width, prepared.height);
     readError = backend.readPixels8(out.color8.pixels.data());

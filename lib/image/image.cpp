@@ -2,6 +2,7 @@
 
 #include "image/atomic_file.h"
 #include "image/image_module.h"
+#include "image/png.h"
 
 #include <unistd.h>
 #include <cerrno>
@@ -83,7 +84,12 @@ std::string writeExr(const std::string& path, const Image& image, const Metadata
 std::string writePng(const std::string& path, const Image8& image, const Metadata& meta) {
   if (image.pixels.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
     return path + ": image buffer does not match its size";
-  return writeAtomic(path, image.width, image.height, false, image.pixels.data(), meta);
+  // In process (png.h) up to kInProcessPngLimit: no OpenImageIO to load. Beyond, the module.
+  if (!encodesInProcess(image.width, image.height))
+    return writeAtomic(path, image.width, image.height, false, image.pixels.data(), meta);
+  const EncodedPng png = encodePng(image.width, image.height, image.pixels.data(), meta);
+  if (!png.error.empty()) return path + ": " + png.error;
+  return writeFileAtomic(path, png.bytes);
 }
 
 std::string writePng(const std::string& path, const Image& image, const Metadata& meta) {

@@ -45,7 +45,9 @@ struct Metadata {
 };
 
 // Writing is atomic: to a temporary name beside the target, then renamed. Returns an empty
-// string on success, else what failed (path and reason).
+// string on success, else what failed (path and reason). PNGs are encoded in process (png.h);
+// EXR, reading, and PNGs beyond png.h's limit go through the OpenImageIO module, loaded on use
+// (image_module.h).
 std::string writeExr(const std::string& path, const Image& image, const Metadata& meta = {});
 std::string writePng(const std::string& path, const Image8& image, const Metadata& meta = {});
 // Quantizes as llvmpipe does for RGBA8 (round half to even, saturate) and writes.

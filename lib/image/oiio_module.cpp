@@ -23,7 +23,10 @@ LightlabImageStatus writeImage(const char* formatPath, const char* openPath, int
   }
   const OIIO::TypeDesc type = isFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
   OIIO::ImageSpec spec(width, height, 4, type);
-  spec.attribute("oiio:ColorSpace", "Linear");  // values are linear, never sRGB-encoded
+  // A float image holds linear values. An 8-bit one holds GL's colour buffer as it goes to the
+  // screen, with no colour space chunk (png.h): "Linear" there wrote gAMA 1.0, which viewers
+  // that honour it decode as linear light and show brighter than GL's window does.
+  if (isFloat) spec.attribute("oiio:ColorSpace", "Linear");
   spec.attribute("Software", "lightlab");
   // The pixels are GL's colour buffer as it is, never premultiplied: without this OpenImageIO
   // divides a PNG's colour by its alpha on writing ((0.2, 0.4, 0.6, 0.5) was stored as

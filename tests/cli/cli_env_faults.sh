@@ -46,6 +46,17 @@ expect 0 env GALLIUM_DRIVER=nonexistent "$LIGHTLAB" render "$lit" -o stray.png
 expect 0 env GALLIUM_DRIVER=nonexistent "$LIGHTLAB" render "$lit" -o stray-egl.png --backend egl
 expect 0 env GALLIUM_DRIVER=nonexistent "$LIGHTLAB" info
 
+# No OpenImageIO module: a PNG is encoded in process (lib/image/png.h), so `render -o x.png`
+# never loads OpenImageIO; an EXR needs the module and says which file it could not load.
+no_module=(env LIGHTLAB_IMAGE_MODULE="$WORK/no-such-module.so")
+expect 0 "${no_module[@]}" "$LIGHTLAB" render "$lit" -o no-module.png
+[ -s no-module.png ] || fail "render -o no-module.png without the module wrote no image"
+run "${no_module[@]}" "$LIGHTLAB" render "$lit" -o no-module.exr
+[ "$rc" != 0 ] || fail "render -o no-module.exr without the module succeeded"
+expect_err "no-module.exr: cannot load the image module $WORK/no-such-module.so" "EXR without the module"
+expect_no_file no-module.exr
+no_temporaries .
+
 # No EGL display: GLVND finds no vendor library.
 expect 3 "${no_egl[@]}" "$LIGHTLAB" render "$lit" -o egl.png --backend egl
 expect_err 'EGL' "no EGL display"

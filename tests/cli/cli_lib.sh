@@ -76,11 +76,19 @@ sanitized() { [ "${SANITIZED:-0}" = 1 ]; }
 
 # kill_mid_write SIGNAL EXT SIZE: renders a big image over out.EXT and sends SIGNAL while its
 # temporary (.out.tmpPID.EXT) is being written; $killed_pid, $killed_status say what happened.
-# Returns 1 when the run ended before it could be caught.
+# Returns 1 when the run ended before it could be caught. An EXR is written as OpenImageIO
+# goes; a PNG is encoded in memory and written in one call (4 ms at 4096²), so for a PNG the
+# fault shim holds the finished temporary 2 s before its rename (slow-rename, fault_shim.c).
 kill_mid_write() {
   local signal=$1 ext=$2 size=$3
+  local stall=()
+  if [ "$ext" = png ]; then
+    : "${FAULT_SHIM:?FAULT_SHIM must name the fault-injection library}"
+    stall=(LD_PRELOAD="$FAULT_SHIM" LLFAULT=slow-rename
+      ASAN_OPTIONS="${ASAN_OPTIONS:-}:verify_asan_link_order=0")
+  fi
   # A background job of a script starts with SIGINT ignored: give it the default back.
-  env --default-signal=INT,TERM,HUP "$LIGHTLAB" render watt-kd-ks -o "out.$ext" --size "$size" 2>/dev/null &
+  env --default-signal=INT,TERM,HUP "${stall[@]}" "$LIGHTLAB" render watt-kd-ks -o "out.$ext" --size "$size" 2>/dev/null &
   killed_pid=$!
   local tmp=".out.tmp$killed_pid.$ext"
   while kill -0 "$killed_pid" 2>/dev/null; do

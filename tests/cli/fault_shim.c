@@ -10,12 +10,18 @@
  *   call=K           which call of NAME (default 1)
  *   audit            report on stderr ("llfault: ...") every GL error still pending when a
  *                    context is released or destroyed, and contexts never destroyed
+ *   slow-rename      rename() of a lightlab temporary (a name holding ".tmp") waits 2 s
+ *                    first: a run is caught, every time, with its output written but not yet
+ *                    in place (cli_atomic.sh, cli_interrupt.sh). A PNG is encoded in memory
+ *                    and written in one call: its temporary lives 4 ms at 4096², too short
+ *                    for a shell's polling to catch.
  * GL types are declared here by hand: lightlab keeps GL headers inside lib/gl. */
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 typedef unsigned int GLenum;
 typedef unsigned int GLbitfield;
@@ -28,7 +34,7 @@ typedef void (*Proc)(void);
 
 enum { kGlNoError = 0, kGlLight0 = 0x4000 };
 
-static int initialized, faultNoContext, faultNoCurrent, audit, faultCall = 1, calls;
+static int initialized, faultNoContext, faultNoCurrent, audit, slowRename, faultCall = 1, calls;
 static char procMissing[128], glFault[128];
 static long created, destroyed;
 
@@ -46,6 +52,8 @@ static void init(void) {
       faultNoCurrent = 1;
     else if (strcmp(item, "audit") == 0)
       audit = 1;
+    else if (strcmp(item, "slow-rename") == 0)
+      slowRename = 1;
     else if (strncmp(item, "no-proc=", 8) == 0)
       snprintf(procMissing, sizeof procMissing, "%s", item + 8);
     else if (strncmp(item, "gl=", 3) == 0)
@@ -224,4 +232,15 @@ Proc OSMesaGetProcAddress(const char* name) {
     abort();
   }
   return realProc(name);
+}
+
+int rename(const char* from, const char* to) {
+  static int (*real)(const char*, const char*);
+  init();
+  if (!real) real = (int (*)(const char*, const char*))dlsym(RTLD_NEXT, "rename");
+  if (slowRename && strstr(from, ".tmp")) {
+    struct timespec wait = {2, 0};
+    nanosleep(&wait, NULL); /* a signal ends the wait early: the process is ending anyway */
+  }
+  return real(from, to);
 }

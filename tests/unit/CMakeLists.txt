@@ -9,3 +9,5 @@ foreach(src IN LISTS unit_tests)
     LIGHTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LIGHTLAB_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+# png_test reads lightlab's PNGs back with OpenImageIO itself: an independent reader.
+target_link_libraries(png_test PRIVATE PkgConfig::OpenImageIO)

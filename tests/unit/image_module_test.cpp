@@ -111,15 +111,19 @@ TEST_F(ImageModuleTest, MissingModuleIsAnErrorNamingItsPath) {
   // Through the public API, with the environment's override: no file, no temporary left.
   const ScopedEnv env("LIGHTLAB_IMAGE_MODULE", missing.c_str());
   EXPECT_EQ(imageModulePath(), missing);
-  const std::string png = file("out.png");
-  const std::string error = writePng(png, Image8(4, 4));
-  EXPECT_NE(error.find(png + ": cannot load the image module " + missing), std::string::npos)
+  const std::string exr = file("out.exr");
+  const std::string error = writeExr(exr, Image(4, 4));
+  EXPECT_NE(error.find(exr + ": cannot load the image module " + missing), std::string::npos)
       << error;
+  EXPECT_EQ(entries(), 0u);
+  // A PNG is encoded in process (png.h): written without the module, but not read back.
+  const std::string png = file("out.png");
+  EXPECT_EQ(writePng(png, Image8(4, 4)), "");
+  EXPECT_EQ(entries(), 1u);
   const ReadResult back = read(png);
   EXPECT_NE(back.error.find("cannot load the image module " + missing), std::string::npos)
       << back.error;
   EXPECT_TRUE(back.image.empty());
-  EXPECT_EQ(entries(), 0u);
 }
 
 TEST_F(ImageModuleTest, LibraryWithoutTheEntryIsAnError) {
