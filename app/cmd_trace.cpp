@@ -14,7 +14,7 @@ namespace {
 
 struct TraceArgs {
   std::string scene, output, size, driver = "llvmpipe";
-  bool listing = false, rgba8 = false;
+  bool listing = false, rgba8 = false, clientArrays = false;
 };
 
 int runTrace(const TraceArgs& a) {
@@ -47,7 +47,9 @@ int runTrace(const TraceArgs& a) {
     return kExitEnvironment;
   }
   gl::Driver driver(*created.backend);
-  gl::DrawResult drawn = driver.draw(*scene, prepared);
+  gl::DrawOptions drawOptions;
+  drawOptions.bufferObjects = !a.clientArrays;
+  gl::DrawResult drawn = driver.draw(*scene, prepared, drawOptions);
   if (!drawn.ok()) {
     std::cerr << "lightlab trace: error: " << drawn.error << "\n";
     return kExitFailed;
@@ -80,6 +82,8 @@ Runner addTrace(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_flag("--rgba8", a->rgba8, "trace an RGBA8 render (default: RGBA32F buffer)");
   cmd.add_flag("--listing", a->listing, "one call a line instead of a C program");
+  cmd.add_flag("--client-arrays", a->clientArrays,
+               "draw from client memory instead of buffer objects (as lightlab window does)");
   return [a] { return runTrace(*a); };
 }
 

@@ -157,7 +157,7 @@ Runner addWindow(CLI::App& cmd) {
   cmd.add_flag("--keys", a->keys, "open the key list (as ? does)");
   cmd.add_option("--export", a->exportStem,
                  "scripted: after the last frame write STEM.toml (the scene) and STEM.c (its GL "
-                 "calls, as lightlab trace writes them)");
+                 "calls, as lightlab trace --client-arrays writes them)");
   return [a] { return runWindowCommand(*a); };
 }
 

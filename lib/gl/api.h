@@ -84,13 +84,15 @@ namespace lightlab::gl {
 
 // Entry points used where the context has them, never required (null when the loader has
 // none): glClipControl (GL 4.5, GL_ARB_clip_control), the EGL backend's orientation; buffer
-// objects (GL 1.5), which hold the meshes (the Driver draws from client arrays without them).
+// objects (GL 1.5), which hold the meshes (the Driver draws from client arrays without them);
+// glIsBuffer only for the tests, which check that no buffer outlives its Backend.
 #define LIGHTLAB_GL_OPTIONAL_ENTRY_POINTS(X) \
   X(glClipControl, PFNGLCLIPCONTROLPROC)     \
   X(glGenBuffers, PFNGLGENBUFFERSPROC)       \
   X(glDeleteBuffers, PFNGLDELETEBUFFERSPROC) \
   X(glBindBuffer, PFNGLBINDBUFFERPROC)       \
-  X(glBufferData, PFNGLBUFFERDATAPROC)
+  X(glBufferData, PFNGLBUFFERDATAPROC)       \
+  X(glIsBuffer, PFNGLISBUFFERPROC)
 
 // Whether the context has buffer objects (all four entry points).
 struct Api;

@@ -85,6 +85,15 @@ class Backend {
   // The Driver and readPixels call it, so several backends can live in one thread.
   virtual bool makeCurrent() const = 0;
 
+ protected:
+  // Deletes the buffer objects the Driver filled in this context (DriverState::meshBuffers).
+  // Each backend's destructor calls it with its context current, before the context goes: a
+  // window's context outlives the Backend of each frame, which leaked one set of buffers a
+  // frame (lightlab window watt-kd-ks --drag: ~98 KB a frame, +20 MB RSS over 190 frames),
+  // and Mesa 22.3's EGL driver kept buffers a destroyed context still had bound (LSan: 4
+  // objects, 101,808 bytes in swrast_dri.so, GlEgl.LevelsEqualOSMesa).
+  void releaseDriverObjects();
+
  private:
   friend class DriverSession;
   // The GL state belongs to the context, not to one Driver: kept here so that a second

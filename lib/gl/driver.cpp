@@ -700,6 +700,20 @@ void DriverSession::drawMesh(const scene::Mesh& mesh) {
   gl_.drawTriangles(mesh.indices.data(), mesh.indices.size(), indices);
 }
 
+void Backend::releaseDriverObjects() {
+  if (!driverState_ || driverState_->meshBuffers.empty()) return;
+  const Api& gl = api();
+  std::vector<GLuint> ids;
+  for (const MeshBuffers& b : driverState_->meshBuffers)
+    for (GLuint id : {b.positions, b.normals, b.indices})
+      if (id != 0) ids.push_back(id);
+  // Not traced, and any error is left to the context's end: the Backend is going.
+  if (gl.glDeleteBuffers && !ids.empty()) gl.glDeleteBuffers(GLsizei(ids.size()), ids.data());
+  driverState_->meshBuffers.clear();
+  driverState_->arrayBuffer = driverState_->elementBuffer = 0;
+  driverState_->vertexBuffer = driverState_->normalBuffer = 0;
+}
+
 void DriverSession::releaseUnusedBuffers() {
   DriverState& s = *state_;
   std::vector<MeshBuffers> kept;

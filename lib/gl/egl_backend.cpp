@@ -116,6 +116,7 @@ class EglBackend final : public Backend {
   ~EglBackend() override {
     if (context_ == EGL_NO_CONTEXT) return;
     if (fbo_ != 0 && makeCurrent()) {
+      releaseDriverObjects();
       api_.glBindFramebuffer(GL_FRAMEBUFFER, 0);
       api_.glDeleteFramebuffers(1, &fbo_);
       const GLuint renderbuffers[2] = {colour_, depth_};

@@ -1,5 +1,6 @@
 # lightlab window --export: STEM.toml passes `lightlab check` and renders the same pixels as the
-# scene it came from; STEM.c is, but for its title line, what `lightlab trace` writes.
+# scene it came from; STEM.c is, but for its title line, what `lightlab trace --client-arrays`
+# writes (the window's frames draw from client arrays: lib/gl/window/scene_context.cpp).
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 function(run)
@@ -10,17 +11,17 @@ function(run)
 endfunction()
 run(${XVFB_RUN} -a ${LIGHTLAB} window two-sided --frames 3 --export ${OUT}/edited)
 run(${LIGHTLAB} check ${OUT}/edited.toml)
-run(${LIGHTLAB} trace two-sided -o ${OUT}/trace.c)
+run(${LIGHTLAB} trace two-sided --client-arrays -o ${OUT}/trace.c)
 file(STRINGS ${OUT}/edited.c window_lines)
 file(STRINGS ${OUT}/trace.c trace_lines)
 list(REMOVE_AT window_lines 0)
 list(REMOVE_AT trace_lines 0)
 if(NOT window_lines STREQUAL trace_lines)
-  message(FATAL_ERROR "edited.c differs from lightlab trace's program (title line aside)")
+  message(FATAL_ERROR "edited.c differs from lightlab trace --client-arrays' program (title line aside)")
 endif()
 if(IDIFF)
   run(${LIGHTLAB} render ${OUT}/edited.toml -o ${OUT}/edited.png)
   run(${LIGHTLAB} render two-sided -o ${OUT}/original.png)
   run(${IDIFF} -fail 0 -failpercent 0 -warn 0 ${OUT}/edited.png ${OUT}/original.png)
 endif()
-message(STATUS "export: TOML renders the same, C program is lightlab trace's")
+message(STATUS "export: TOML renders the same, C program is lightlab trace --client-arrays'")

@@ -43,7 +43,9 @@ Rendered osmesa(const scene::Scene& s) {
   r.pixels = image::Image8(prepared.width, prepared.height);
   if (!created.backend) return r;
   gl::Driver driver(*created.backend);
-  gl::DrawResult drawn = driver.draw(s, prepared);
+  gl::DrawOptions clientArrays;  // as the window's frames draw (scene_context.cpp)
+  clientArrays.bufferObjects = false;
+  gl::DrawResult drawn = driver.draw(s, prepared, clientArrays);
   EXPECT_TRUE(drawn.ok()) << drawn.error;
   created.backend->readPixels8(r.pixels.pixels.data());
   r.trace = std::move(drawn.trace);

@@ -2,6 +2,7 @@
 // window-system buffer, which Mesa rasterizes y-down exactly as OSMesa's (LLVMPIPE.md;
 // measured here: bit-identical, where a framebuffer object differs by ~1e-5 in float).
 // Runs under xvfb-run (tests/window/CMakeLists.txt).
+#include "gl/api.h"
 #include "gl/backend.h"
 #include "gl/driver.h"
 #include "gl/window/scene_context.h"
@@ -157,6 +158,42 @@ TEST(WindowPixels, FramebufferObjectIsDrawnTheOtherWay) {
   EXPECT_LT(worst, 1e-4f);
   std::cout << differ << " of " << osmesaFloat.pixels.size()
             << " float values differ from OSMesa's, by at most " << worst << "\n";
+}
+
+// The window's context outlives each frame, whose Driver starts from GL's initial state: no
+// frame may leave buffer objects behind. Before, each frame filled three and kept them
+// (watt-kd-ks: ~98 KB a frame; lightlab window --drag grew by 20 MB over 190 frames). Frames
+// now draw from client arrays (scene_context.cpp says why).
+TEST(WindowPixels, FramesLeaveNoBufferObjectsBehind) {
+  const scene::Scene s = gallery("watt-kd-ks");
+  const scene::PreparedScene prepared = scene::prepare(s, 64, 64);
+  ASSERT_TRUE(glfwInit());
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
+  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
+  GLFWwindow* window = glfwCreateWindow(16, 16, "buffers", nullptr, nullptr);
+  ASSERT_NE(window, nullptr);
+  glfwMakeContextCurrent(window);
+  std::string error;
+  std::unique_ptr<gl::SceneContext> context = gl::SceneContext::create(window, error);
+  ASSERT_TRUE(context) << error;
+  const gl::Api& api = context->api();
+  ASSERT_NE(api.glIsBuffer, nullptr);
+  const auto liveBuffers = [&] {
+    int live = 0;
+    for (GLuint id = 1; id <= 256; ++id) live += api.glIsBuffer(id) == GL_TRUE;
+    return live;
+  };
+  for (int frame = 0; frame < 3; ++frame) {
+    const gl::Frame f = context->render(s, prepared, gl::FrameRequest{});
+    ASSERT_TRUE(f.ok()) << f.error << f.drawn.error;
+    EXPECT_EQ(f.drawn.trace.count("glGenBuffers"), 0u) << "frame " << frame;
+    EXPECT_GT(f.drawn.trace.count("glDrawElements"), 0u) << "frame " << frame;  // it drew
+    EXPECT_EQ(liveBuffers(), 0) << "after frame " << frame;
+  }
+  context.reset();
+  glfwDestroyWindow(window);
+  glfwTerminate();
 }
 
 // Flat, smooth and two-sided lighting (the three), and a spot and a grid.

@@ -29,6 +29,13 @@ class FrameBackend final : public Backend {
   FrameBackend(const SceneContext& context, int width, int height, PixelFormat format,
                FrameTarget target)
       : context_(context), width_(width), height_(height), format_(format), target_(target) {}
+  // The window's context outlives the frame: any buffer object of the frame goes with it
+  // (render() draws from client arrays, so there is none today).
+  ~FrameBackend() override {
+    if (makeCurrent()) releaseDriverObjects();
+  }
+  FrameBackend(const FrameBackend&) = delete;
+  FrameBackend& operator=(const FrameBackend&) = delete;
 
   const Api& api() const override { return context_.api(); }
   ContextInfo info() const override { return context_.info(); }
@@ -237,7 +244,13 @@ Frame SceneContext::render(const scene::Scene& scene, const scene::PreparedScene
   FrameBackend backend(*this, width, height, request.format, request.target);
   Driver driver(backend);
   const auto start = Clock::now();
-  frame.drawn = driver.draw(scene, prepared);
+  // Client arrays: this Driver starts from GL's initial state every frame, so buffer objects
+  // would be filled every frame. Kept, they leaked one set a frame (watt-kd-ks: ~98 KB; +20 MB
+  // over 190 frames of --drag); deleted at the frame's end, a 64-sphere watt-kd-ks frame took
+  // 70–95 ms instead of 20 on llvmpipe (--stats, 100 frames of --drag, load 2.6).
+  DrawOptions options;
+  options.bufferObjects = false;
+  frame.drawn = driver.draw(scene, prepared, options);
   frame.drawMs = msSince(start);
   if (!frame.drawn.ok() || !request.readBack) return frame;
   const auto readStart = Clock::now();

@@ -196,7 +196,7 @@ constexpr const char* kKeyList[][2] = {
     {"Ctrl+Y, Ctrl+Shift+Z", "redo"},
     {"S or F12", "screenshot of the window (PNG, current directory)"},
     {"C", "copy the GL calls to the clipboard"},
-    {"E", "export the scene (TOML) and the calls (C program, as lightlab trace)"},
+    {"E", "export the scene (TOML) and the calls (C program, as lightlab trace --client-arrays)"},
     {"H", "hide / show the panels"},
     {"Esc", "quit"},
 };
