@@ -2,9 +2,9 @@
 // and what a missing or wrong module gives: an error naming its path, never a crash.
 #include "image/image_module.h"
 #include "image/image.h"
+#include "scratch_dir.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -20,21 +20,11 @@
 namespace lightlab::image {
 namespace {
 
-namespace fs = std::filesystem;
-
 class ImageModuleTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("lightlab-image-module-test-" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  std::size_t entries() const {
-    return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
-  }
-
-  fs::path dir_;
+  std::string file(const std::string& name) const { return dir_.file(name); }
+  std::size_t entries() const { return dir_.entries(); }
+  testutil::ScratchDir dir_{"image-module-test"};
 };
 
 // Sets an environment variable for one scope, then puts back what was there.

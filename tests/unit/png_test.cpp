@@ -3,14 +3,13 @@
 // so a metadata attribute that comes back proves its chunk well formed).
 #include "image/png.h"
 #include "image/image.h"
+#include "scratch_dir.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdint>
-#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -19,20 +18,11 @@
 namespace lightlab::image {
 namespace {
 
-namespace fs = std::filesystem;
-
 class PngTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("lightlab-png-test-" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  std::size_t entries() const {
-    return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
-  }
-  fs::path dir_;
+  std::string file(const std::string& name) const { return dir_.file(name); }
+  std::size_t entries() const { return dir_.entries(); }
+  testutil::ScratchDir dir_{"png-test"};
 };
 
 Image8 pattern(int width, int height) {

@@ -109,19 +109,25 @@ TEST_P(WindowPixels, NoUiScreenshotEqualsOsmesa) {
   std::filesystem::remove(png);
 }
 
+// A hidden 16×16 window with a GL 2.1 context, current on this thread; null on failure.
+GLFWwindow* hiddenWindow(const char* title) {
+  if (!glfwInit()) return nullptr;
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
+  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
+  GLFWwindow* window = glfwCreateWindow(16, 16, title, nullptr, nullptr);
+  if (window) glfwMakeContextCurrent(window);
+  return window;
+}
+
 // The measured fact behind --no-ui drawing into the window's own buffer: a framebuffer object
 // is drawn y-up, and its float pixels are not OSMesa's (LLVMPIPE.md). If this starts to fail,
 // Mesa's orientation changed: docs/window.md and the window's reference orientation follow.
 TEST(WindowPixels, FramebufferObjectIsDrawnTheOtherWay) {
   const scene::Scene s = gallery("shading-gouraud");
   const scene::PreparedScene prepared = scene::prepare(s);
-  ASSERT_TRUE(glfwInit());
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
-  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
-  GLFWwindow* window = glfwCreateWindow(16, 16, "fbo", nullptr, nullptr);
+  GLFWwindow* window = hiddenWindow("fbo");
   ASSERT_NE(window, nullptr);
-  glfwMakeContextCurrent(window);
   std::string error;
   std::unique_ptr<gl::SceneContext> context = gl::SceneContext::create(window, error);
   ASSERT_TRUE(context) << error;
@@ -167,13 +173,8 @@ TEST(WindowPixels, FramebufferObjectIsDrawnTheOtherWay) {
 TEST(WindowPixels, FramesLeaveNoBufferObjectsBehind) {
   const scene::Scene s = gallery("watt-kd-ks");
   const scene::PreparedScene prepared = scene::prepare(s, 64, 64);
-  ASSERT_TRUE(glfwInit());
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
-  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
-  GLFWwindow* window = glfwCreateWindow(16, 16, "buffers", nullptr, nullptr);
+  GLFWwindow* window = hiddenWindow("buffers");
   ASSERT_NE(window, nullptr);
-  glfwMakeContextCurrent(window);
   std::string error;
   std::unique_ptr<gl::SceneContext> context = gl::SceneContext::create(window, error);
   ASSERT_TRUE(context) << error;
