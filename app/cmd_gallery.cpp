@@ -138,7 +138,7 @@ int runGallery(const GalleryArgs& a) {
       if (error.empty()) error = image::writeExr(base.string() + ".exr", r8.color, metadataFor(p));
       if (!error.empty()) {
         std::cerr << "lightlab gallery: error: " << error << "\n";
-        return kExitBadInput;
+        return imageWriteExit(error);
       }
       e.rendered = true;
       entries.push_back(e);
@@ -171,7 +171,7 @@ int runGallery(const GalleryArgs& a) {
     if (error.empty()) error = image::writeExr(base.string() + ".exr", rf.color, metadataFor(p));
     if (!error.empty()) {
       std::cerr << "lightlab gallery: error: " << error << "\n";
-      return kExitBadInput;
+      return imageWriteExit(error);
     }
     e.rendered = true;
     entries.push_back(e);

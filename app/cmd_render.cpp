@@ -49,7 +49,7 @@ int renderReference(const scene::Scene& scene, const RenderArgs& a, int width, i
                                 : image::writeExr(a.output, out.color, metadataFor(p));
   if (!error.empty()) {
     std::cerr << "lightlab render: error: " << error << "\n";
-    return kExitBadInput;
+    return imageWriteExit(error);
   }
   return kExitOk;
 }
@@ -100,7 +100,7 @@ int runRender(const RenderArgs& a) {
                                 : image::writeExr(a.output, r.color, metadataFor(p));
   if (!error.empty()) {
     std::cerr << "lightlab render: error: " << error << "\n";
-    return kExitBadInput;
+    return imageWriteExit(error);
   }
   return kExitOk;
 }

@@ -112,6 +112,10 @@ std::string cpuFeatures() {
   return f.empty() ? "none" : f;
 }
 
+int imageWriteExit(const std::string& error) {
+  return image::isModuleError(error) ? kExitEnvironment : kExitBadInput;
+}
+
 image::Metadata metadataFor(const Provenance& p) {
   image::Metadata m;
   m.attributes = {{"lightlab:GL_RENDERER", p.renderer},

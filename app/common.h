@@ -20,6 +20,9 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailed = 1;       // comparison failed / deviation found
 inline constexpr int kExitBadInput = 2;     // bad usage, scene, option or output path
 inline constexpr int kExitEnvironment = 3;  // no GL context, no EGL display, no window display
+// The exit status for an image that could not be written: 3 when the OpenImageIO module is
+// missing (image::isModuleError), else 2 (the output path).
+int imageWriteExit(const std::string& error);
 
 // A scene argument is a file path or the name of a built-in gallery scene.
 struct LoadedScene {

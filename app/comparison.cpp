@@ -425,7 +425,7 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
                                     false, l.images);
           !e.empty()) {
         out.error = e;
-        out.exitCode = kExitBadInput;
+        out.exitCode = imageWriteExit(e);
         return out;
       }
     out.levels.push_back(std::move(l));
@@ -465,7 +465,7 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
                                     l.heatmapScale / 255.0, true, l.images);
           !e.empty()) {
         out.error = e;
-        out.exitCode = kExitBadInput;
+        out.exitCode = imageWriteExit(e);
         return out;
       }
     out.levels.push_back(std::move(l));
@@ -609,7 +609,7 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
         if (auto e = writeLevelImages(dir, l.level, gi, ri, pc, l.heatmapScale, false, l.images);
             !e.empty()) {
           out.error = e;
-          out.exitCode = kExitBadInput;
+          out.exitCode = imageWriteExit(e);
           return out;
         }
       out.levels.push_back(std::move(l));

@@ -64,6 +64,11 @@ float* allocateRead(void* context, int width, int height, int channels) {
 
 }  // namespace
 
+bool isModuleError(const std::string& error) {
+  // Every such error is "<path>: " followed by the module's own.
+  return error.find(std::string(": ") + kModuleErrorPrefix) != std::string::npos;
+}
+
 Image8 quantize(const Image& image) {
   Image8 out(image.width, image.height);
   for (std::size_t i = 0; i < image.pixels.size(); ++i) {

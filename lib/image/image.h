@@ -53,6 +53,10 @@ std::string writePng(const std::string& path, const Image8& image, const Metadat
 // Quantizes as llvmpipe does for RGBA8 (round half to even, saturate) and writes.
 std::string writePng(const std::string& path, const Image& image, const Metadata& meta = {});
 
+// True when a read or write above failed because the OpenImageIO module could not be loaded:
+// the installation's fault (exit 3), not the user's input or output path (exit 2).
+bool isModuleError(const std::string& error);
+
 Image8 quantize(const Image& image);  // round(clamp(x,0,1)·255), half to even
 
 struct ReadResult {

@@ -14,7 +14,7 @@ std::string imageModulePath() {
 }
 
 ImageModule::ImageModule(const std::string& path) {
-  const std::string what = "cannot load the image module " + path + ": ";
+  const std::string what = kModuleErrorPrefix + path + ": ";
   // RTLD_LOCAL: OpenImageIO's libraries stay out of the global scope, so none of their
   // symbols can take the place of one the process already resolves (GL's in particular).
   handle_ = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);

@@ -14,6 +14,10 @@ namespace lightlab::image {
 // test), else the module's path in the build tree (compiled in).
 std::string imageModulePath();
 
+// The start of every error the module's loading gives (ImageModule::error, and so the errors
+// of image.h's reads and writes that needed it).
+inline constexpr const char* kModuleErrorPrefix = "cannot load the image module ";
+
 class ImageModule {
  public:
   explicit ImageModule(const std::string& path = imageModulePath());

@@ -51,10 +51,11 @@ expect 0 env GALLIUM_DRIVER=nonexistent "$LIGHTLAB" info
 no_module=(env LIGHTLAB_IMAGE_MODULE="$WORK/no-such-module.so")
 expect 0 "${no_module[@]}" "$LIGHTLAB" render "$lit" -o no-module.png
 [ -s no-module.png ] || fail "render -o no-module.png without the module wrote no image"
-run "${no_module[@]}" "$LIGHTLAB" render "$lit" -o no-module.exr
-[ "$rc" != 0 ] || fail "render -o no-module.exr without the module succeeded"
+expect 3 "${no_module[@]}" "$LIGHTLAB" render "$lit" -o no-module.exr  # the installation's fault
 expect_err "no-module.exr: cannot load the image module $WORK/no-such-module.so" "EXR without the module"
 expect_no_file no-module.exr
+expect 3 "${no_module[@]}" "$LIGHTLAB" gallery --out no-module-gallery --size 16x16
+expect_err "cannot load the image module" "gallery without the module"
 no_temporaries .
 
 # No EGL display: GLVND finds no vendor library.
