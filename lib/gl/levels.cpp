@@ -100,7 +100,12 @@ FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
         "GL_3D_COLOR in this Mesa (LLVMPIPE.md); run the vertex level on llvmpipe";
     return result;
   }
-  DriverSession session(backend, result.trace, result.error, options);
+  // Client arrays always: Mesa 22.3's feedback path leaks the storage of a buffer object it
+  // draws from, even after glDeleteBuffers and the context's end (docs/repro/
+  // mesa-feedback-buffer-leak.c; LSan: 101,808 bytes for the spot scene through EGL).
+  DrawOptions clientArrays = options;
+  clientArrays.bufferObjects = false;
+  DriverSession session(backend, result.trace, result.error, clientArrays);
   if (!session.begin(scene, prepared)) return result;
   for (std::size_t k = 0; k < prepared.objects.size(); ++k) {
     if (prepared.objects[k].mesh->positions.size() > kMaxFeedbackVertices) {

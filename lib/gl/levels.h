@@ -59,7 +59,8 @@ struct FeedbackResult {
 // under two-sided lighting. The projection is the scene's as it is (no pixels are drawn, so a
 // flipY() backend is not flipped). Refuses softpipe: it crashes (segfault) in feedback mode
 // with GL_3D_COLOR here (LLVMPIPE.md). Meshes over 2^24 vertices are refused (the index must
-// be exact in the float pass-through token).
+// be exact in the float pass-through token). Draws from client arrays whatever
+// options.bufferObjects says (Mesa's feedback path leaks buffer objects: levels.cpp).
 FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
                                     const scene::PreparedScene& prepared,
                                     const DrawOptions& options = {});
