@@ -582,35 +582,31 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
   std::int64_t Y[3] = {tri.v[0].window->sy, tri.v[1].window->sy, tri.v[2].window->sy};
   const std::int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
   if (area == 0) return 0;
-  const bool ccwIsFront = cfg.yDown;
-  int first = 0, second = 1;  // the input vertices llvmpipe uses as v0, v1
-  bool front = ccwIsFront;
-  if (area < 0) {
-    std::int64_t t = X[0];
-    X[0] = X[1];
-    X[1] = t;
-    t = Y[0];
-    Y[0] = Y[1];
-    Y[1] = t;
-    first = 1;
-    second = 0;
-    front = !ccwIsFront;
+  // The turn as selects, not a branch: on a closed mesh drawn without culling half the
+  // triangles face away, in no order the predictor can learn.
+  const bool turned = area < 0;
+  const int first = turned ? 1 : 0, second = turned ? 0 : 1;  // llvmpipe's v0, v1
+  const bool front = cfg.yDown != turned;                     // ccw is front when yDown
+  {
+    const std::int64_t x0 = turned ? X[1] : X[0], x1 = turned ? X[0] : X[1];
+    const std::int64_t y0 = turned ? Y[1] : Y[0], y1 = turned ? Y[0] : Y[1];
+    X[0] = x0;
+    X[1] = x1;
+    Y[0] = y0;
+    Y[1] = y1;
   }
   if ((cfg.cull == CullMode::Back && !front) || (cfg.cull == CullMode::Front && front)) return 0;
 
-  // setupEdges: E = c − dcdx·256·px + dcdy·256·py > 0, the tie bias in c.
+  // setupEdges: E = c − dcdx·256·px + dcdy·256·py > 0, the tie bias (0 or 1, as a value
+  // rather than a branch: its sign tests are as unpredictable as the turn) in c.
   const bool bottomEdgeRule = cfg.yDown;
-  std::int64_t c[3], dcdx[3], dcdy[3];
+  std::int64_t dcdx[3], dcdy[3], bias[3];
   for (int i = 0; i < 3; ++i) {
     const int j = i == 2 ? 0 : i + 1;
     dcdx[i] = Y[i] - Y[j];
     dcdy[i] = X[i] - X[j];
-    c[i] = dcdx[i] * X[i] - dcdy[i] * Y[i];
-    if (dcdx[i] < 0) {
-      ++c[i];
-    } else if (dcdx[i] == 0) {
-      if (bottomEdgeRule ? dcdy[i] < 0 : dcdy[i] > 0) ++c[i];
-    }
+    const bool tie = bottomEdgeRule ? dcdy[i] < 0 : dcdy[i] > 0;
+    bias[i] = std::int64_t((dcdx[i] < 0) | ((dcdx[i] == 0) & tie));
   }
   const std::int64_t adj = bottomEdgeRule ? 1 : 0;
   const std::int64_t minX = X[0] < X[1] ? (X[0] < X[2] ? X[0] : X[2]) : (X[1] < X[2] ? X[1] : X[2]);
@@ -633,21 +629,38 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
   // ±2²⁹: 8 pixels at a time in 32 bits, a row a step; else one at a time in 64.
   const std::int64_t kOne = std::int64_t(1) << kSubpixelBits;
   std::int64_t stepX[3], stepY[3], origin[3];  // origin: E at (bx0, by0)
-  for (int i = 0; i < 3; ++i) {
-    stepX[i] = dcdx[i] * kOne;
-    stepY[i] = dcdy[i] * kOne;
-    origin[i] = c[i] - stepX[i] * bx0 + stepY[i] * by0;
-  }
   const int columns = int(bx1 - bx0 + 1), rows = int(by1 - by0 + 1);
   const int groups = (columns + 7) / 8;
-  const std::int64_t lastX = std::int64_t(groups) * 8 - 1, lastY = rows - 1;
   bool narrow = true;
-  constexpr std::int64_t kLimit = std::int64_t(1) << 29;
-  for (int i = 0; i < 3; ++i) {
-    const std::int64_t right = origin[i] - stepX[i] * lastX, down = stepY[i] * lastY;
-    const std::int64_t lo = (origin[i] < right ? origin[i] : right) + (down < 0 ? down : 0);
-    const std::int64_t hi = (origin[i] > right ? origin[i] : right) + (down > 0 ? down : 0);
-    narrow = narrow && lo > -kLimit && hi < kLimit;
+  // A triangle under 16 pixels a side (watt-kd-ks: ~7 pixels each): E at (bx0, by0) is
+  // dcdx·(X_i − 256·bx0) − dcdy·(Y_i − 256·by0) + bias, the same integer as c − stepX·bx0 +
+  // stepY·by0, where |dcdx|, |dcdy| < 2¹² and |X_i − 256·bx0|, |Y_i − 256·by0| < 2¹² + 2⁸ (bx0,
+  // by0 lie in the triangle's box): |E| < 2²⁶ at the corner and, the box having ≤ 17 columns
+  // (3 groups: lastX ≤ 23) and ≤ 17 rows, < 2²⁶ + 2 · 23 · 2²⁰ < 2²⁹ over it: narrow, without the
+  // 64-bit products of c and of the bound (together ~20 % of this function's samples).
+  constexpr std::int64_t kSmall = std::int64_t(1) << 12;
+  if (maxX - minX < kSmall && maxY - minY < kSmall) {
+    const std::int64_t ox = bx0 * kOne, oy = by0 * kOne;
+    for (int i = 0; i < 3; ++i) {
+      stepX[i] = dcdx[i] * kOne;
+      stepY[i] = dcdy[i] * kOne;
+      origin[i] = dcdx[i] * (X[i] - ox) - dcdy[i] * (Y[i] - oy) + bias[i];
+    }
+  } else {
+    for (int i = 0; i < 3; ++i) {
+      const std::int64_t c = dcdx[i] * X[i] - dcdy[i] * Y[i] + bias[i];
+      stepX[i] = dcdx[i] * kOne;
+      stepY[i] = dcdy[i] * kOne;
+      origin[i] = c - stepX[i] * bx0 + stepY[i] * by0;
+    }
+    const std::int64_t lastX = std::int64_t(groups) * 8 - 1, lastY = rows - 1;
+    constexpr std::int64_t kLimit = std::int64_t(1) << 29;
+    for (int i = 0; i < 3; ++i) {
+      const std::int64_t right = origin[i] - stepX[i] * lastX, down = stepY[i] * lastY;
+      const std::int64_t lo = (origin[i] < right ? origin[i] : right) + (down < 0 ? down : 0);
+      const std::int64_t hi = (origin[i] > right ? origin[i] : right) + (down > 0 ? down : 0);
+      narrow = narrow && lo > -kLimit && hi < kLimit;
+    }
   }
   std::uint64_t coverage[kTileSize];
   std::uint64_t any = 0;
