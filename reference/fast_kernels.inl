@@ -426,10 +426,14 @@ LL_INLINE T sqrtT(T x) {
 
 // depthToUnorm24: clamp to [0, 1] (std::clamp: NaN stays NaN), ·(2²⁴ − 1) rounded, lrintf
 // (cvtss2si to 64 bits), cut to 32.
+// The clamp as maxss(0, minss(1, z)): minss(a, b) = a < b ? a : b and maxss(a, b) = a > b ? a : b
+// return b when unordered, so NaN and −0 pass as std::clamp passes them (z < 0 implies
+// min(1, z) = z). GCC compiled the ternaries to two compare-and-branch pairs (3.4 % of the
+// samples of Reference/watt-kd-ks/1024).
 LL_INLINE std::uint32_t depth24(float z) {
-  const float clamped = z < 0.0f ? 0.0f : (1.0f < z ? 1.0f : z);
-  const float scaled = clamped * 16777215.0f;
-  return static_cast<std::uint32_t>(_mm_cvtss_si64(_mm_set_ss(scaled)));
+  const __m128 clamped = _mm_max_ss(_mm_setzero_ps(), _mm_min_ss(_mm_set_ss(1.0f), _mm_set_ss(z)));
+  const __m128 scaled = _mm_mul_ss(clamped, _mm_set_ss(16777215.0f));
+  return static_cast<std::uint32_t>(_mm_cvtss_si64(scaled));
 }
 
 // toUnorm8: clamp (NaN and −0 to 0), ·255 rounded in T, nearbyint (ties to even).
