@@ -123,11 +123,13 @@ struct Tile {
   T* surface = nullptr;  // kTilePixels · 6, or null
 };
 
-// Sets up one triangle (llvmpipe's snapping, facing, culling, edges, planes) and draws its
-// pixels inside the tile; returns the fragments that passed the depth test.
+// Sets up `count` (at most kRasterBatch) triangles (llvmpipe's snapping, facing, culling, edges,
+// planes) and draws their pixels inside the tile, in their order; returns the fragments that
+// passed the depth test.
+inline constexpr int kRasterBatch = 8;
 template <class T>
-using RasterFn = std::size_t (*)(const RasterConfig& config, const TriangleRef<T>& triangle,
-                                 Tile<T>& tile);
+using RasterFn = std::size_t (*)(const RasterConfig& config, const TriangleRef<T>* triangles,
+                                 int count, Tile<T>& tile);
 
 // Where a finished tile goes: the image (always), and each per-pixel buffer that is non-null.
 template <class T>

@@ -575,6 +575,110 @@ LL_INLINE std::size_t shadePixels(const RasterConfig& cfg, const Planes<T>& p,
   return fragments;
 }
 
+// Coverage of a narrow box (every E over it, the last 8-pixel group included, within ±2²⁹):
+// 8 pixels at a time in 32 bits, a row a step. stepX · 8g fits too: 8g ≤ lastX − 7. Returns the
+// union of the rows' masks.
+LL_INLINE std::uint64_t coverNarrow(const std::int32_t origin[3], const std::int32_t stepX[3],
+                                    const std::int32_t stepY[3], int columns, int rows,
+                                    std::uint64_t* coverage) {
+  std::uint64_t any = 0;
+  const int groups = (columns + 7) / 8;
+  const I8 lane{0, 1, 2, 3, 4, 5, 6, 7};
+  I8 rowStep[3], start[3];
+  for (int i = 0; i < 3; ++i) {
+    rowStep[i] = I8{} + stepY[i];
+    start[i] = (I8{} + origin[i]) - lane * stepX[i];
+  }
+  const I8 zero{};
+  for (int g = 0; g < groups; ++g) {
+    I8 e[3];
+    for (int i = 0; i < 3; ++i) e[i] = start[i] - stepX[i] * (8 * g);
+    const unsigned valid = columns - 8 * g < 8 ? (1u << (columns - 8 * g)) - 1u : 0xFFu;
+    for (int y = 0; y < rows; ++y) {
+      const std::uint64_t bits = movemask8((e[0] > zero) & (e[1] > zero) & (e[2] > zero)) & valid;
+      e[0] += rowStep[0];
+      e[1] += rowStep[1];
+      e[2] += rowStep[2];
+      coverage[y] = g == 0 ? bits : coverage[y] | bits << (8 * g);
+      any |= bits;
+    }
+  }
+  return any;
+}
+
+// The rest of Rasterizer::triangle once the coverage, the geometry's setup (s) and the planes
+// of depth and 1/w (p.z, p.w unless unitW) are known: the attribute planes, then the pixels.
+template <class T, int Mode, bool Separate, bool KeepSurface>
+LL_INLINE std::size_t shadeTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri,
+                                    Tile<T>& tile, int first, int second, bool front,
+                                    const Setup<T>& s, Planes<T>& p, bool unitW,
+                                    const std::uint64_t* coverage, int rows, std::int64_t bx0,
+                                    std::int64_t by0, std::int64_t by1) {
+  const VertexRef<T>& v0 = tri.v[first];
+  const VertexRef<T>& v1 = tri.v[second];
+  const VertexRef<T>& v2 = tri.v[2];
+  const T invW[3] = {T(v0.window->invW), T(v1.window->invW), T(v2.window->invW)};
+  const int side = cfg.twoSide && !front ? 1 : 0;  // lp_twoside
+  const std::ptrdiff_t sideOffset = std::ptrdiff_t(side) * cfg.colourSideStride;
+  constexpr int colorPlanes = Separate ? 8 : 4;
+  if constexpr (Mode == 1) {
+    const T* a0 = v0.colour + sideOffset;
+    const T* a1 = v1.colour + sideOffset;
+    const T* a2 = v2.colour + sideOffset;
+    if constexpr (sizeof(T) == sizeof(float)) {
+      // makePlane lane by lane.
+      F8 A0, A1, A2;
+      if constexpr (Separate) {
+        A0 = load8(a0);
+        A1 = load8(a1);
+        A2 = load8(a2);
+      } else {
+        A0 = load4(a0);
+        A1 = load4(a1);
+        A2 = load4(a2);
+      }
+      A0 = A0 * splat(invW[0]);
+      A1 = A1 * splat(invW[1]);
+      A2 = A2 * splat(invW[2]);
+      const F8 da01 = A0 - A1, da20 = A2 - A0;
+      p.cdx = da01 * splat(s.dy20Ooa) - da20 * splat(s.dy01Ooa);
+      p.cdy = da20 * splat(s.dx01Ooa) - da01 * splat(s.dx20Ooa);
+      p.c0 = A0 - (p.cdx * splat(s.x0Center) + p.cdy * splat(s.y0Center));
+    } else {
+      for (int k = 0; k < colorPlanes; ++k)
+        p.color[k] = plane<T>(s, a0[k] * invW[0], a1[k] * invW[1], a2[k] * invW[2]);
+    }
+  }
+  if constexpr (KeepSurface) {
+    for (int k = 0; k < 6; ++k)
+      p.surface[k] =
+          plane<T>(s, v0.surface[k] * invW[0], v1.surface[k] * invW[1], v2.surface[k] * invW[2]);
+  }
+  if constexpr (Mode == 0) {
+    const T* f = tri.provoking + sideOffset;  // fragmentColor(provoking.color[side])
+    if constexpr (Separate) {
+      p.flat[0] = f[0] + f[4];
+      p.flat[1] = f[1] + f[5];
+      p.flat[2] = f[2] + f[6];
+      p.flat[3] = f[3];
+    } else {
+      for (int k = 0; k < 4; ++k) p.flat[k] = f[k];
+    }
+  }
+  const std::size_t fragments = unitW ? shadePixels<T, Mode, Separate, true, KeepSurface>(
+                                            cfg, p, coverage, rows, int(bx0), int(by0), tile,
+                                            tri.object, tri.meshTriangle, front)
+                                      : shadePixels<T, Mode, Separate, false, KeepSurface>(
+                                            cfg, p, coverage, rows, int(bx0), int(by0), tile,
+                                            tri.object, tri.meshTriangle, front);
+  if (fragments > 0) {
+    const int begin = int(by0) - tile.y0, end = int(by1) + 1 - tile.y0;
+    if (begin < tile.dirtyBegin) tile.dirtyBegin = begin;
+    if (end > tile.dirtyEnd) tile.dirtyEnd = end;
+  }
+  return fragments;
+}
+
 // Mode (0 flat, 1 smooth, 2 none), Separate and KeepSurface are the frame's (RasterConfig's
 // flat/smooth, separate, keepSurface), fixed at compile time so that the shading is inlined
 // with the triangle's planes in registers: a call through a pointer chosen per triangle, with
@@ -669,26 +773,13 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
   std::uint64_t coverage[kTileSize];
   std::uint64_t any = 0;
   if (narrow) {
-    const I8 lane{0, 1, 2, 3, 4, 5, 6, 7};
-    I8 rowStep[3], start[3];
+    std::int32_t o32[3], x32[3], y32[3];  // narrow: each fits (see coverNarrow)
     for (int i = 0; i < 3; ++i) {
-      rowStep[i] = I8{} + std::int32_t(stepY[i]);
-      start[i] = (I8{} + std::int32_t(origin[i])) - lane * std::int32_t(stepX[i]);
+      o32[i] = std::int32_t(origin[i]);
+      x32[i] = std::int32_t(stepX[i]);
+      y32[i] = std::int32_t(stepY[i]);
     }
-    const I8 zero{};
-    for (int g = 0; g < groups; ++g) {
-      I8 e[3];
-      for (int i = 0; i < 3; ++i) e[i] = start[i] - std::int32_t(stepX[i] * (8 * g));
-      const unsigned valid = columns - 8 * g < 8 ? (1u << (columns - 8 * g)) - 1u : 0xFFu;
-      for (int y = 0; y < rows; ++y) {
-        const std::uint64_t bits = movemask8((e[0] > zero) & (e[1] > zero) & (e[2] > zero)) & valid;
-        e[0] += rowStep[0];
-        e[1] += rowStep[1];
-        e[2] += rowStep[2];
-        coverage[y] = g == 0 ? bits : coverage[y] | bits << (8 * g);
-        any |= bits;
-      }
-    }
+    any = coverNarrow(o32, x32, y32, columns, rows, coverage);
   } else {
     for (int y = 0; y < rows; ++y) {
       std::int64_t e[3];
@@ -707,15 +798,9 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
   if (any == 0) return 0;  // slivers, and boxes reaching into tiles the triangle does not
 
   // The planes (Rasterizer::triangle), from the vertices in llvmpipe's order.
-  const VertexRef<T>& v0 = tri.v[first];
-  const VertexRef<T>& v1 = tri.v[second];
-  const VertexRef<T>& v2 = tri.v[2];
-  const WindowPoint& w0 = *v0.window;
-  const WindowPoint& w1 = *v1.window;
-  const WindowPoint& w2 = *v2.window;
-  const int side = cfg.twoSide && !front ? 1 : 0;  // lp_twoside
-  const std::ptrdiff_t sideOffset = std::ptrdiff_t(side) * cfg.colourSideStride;
-  constexpr int colorPlanes = Separate ? 8 : 4;
+  const WindowPoint& w0 = *tri.v[first].window;
+  const WindowPoint& w1 = *tri.v[second].window;
+  const WindowPoint& w2 = *tri.v[2].window;
   Planes<T> p;
   const Setup<float> geometry = planeSetup<float>(w0, w1, w2);
   p.z = plane<float>(geometry, w0.z, w1.z, w2.z);  // depth: the float plane of the window z
@@ -732,68 +817,196 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
                       s.x0Center - s.x0Center == T(0) && s.y0Center - s.y0Center == T(0);
   const bool unitW = finite && invW[0] == T(1) && invW[1] == T(1) && invW[2] == T(1);
   if (!unitW) p.w = plane<T>(s, invW[0], invW[1], invW[2]);
-  if constexpr (Mode == 1) {
-    const T* a0 = v0.colour + sideOffset;
-    const T* a1 = v1.colour + sideOffset;
-    const T* a2 = v2.colour + sideOffset;
-    if constexpr (sizeof(T) == sizeof(float)) {
-      // makePlane lane by lane.
-      F8 A0, A1, A2;
-      if constexpr (Separate) {
-        A0 = load8(a0);
-        A1 = load8(a1);
-        A2 = load8(a2);
-      } else {
-        A0 = load4(a0);
-        A1 = load4(a1);
-        A2 = load4(a2);
+  return shadeTriangle<T, Mode, Separate, KeepSurface>(cfg, tri, tile, first, second, front, s, p,
+                                                       unitW, coverage, rows, bx0, by0, by1);
+}
+
+// Up to 8 triangles, drawn in their order, their set-up done side by side: one lane per
+// triangle (the 32-bit integer set-up of rasterTriangle's small triangles, and the float
+// planeSetup, depth and 1/w planes, one division for 8), then each triangle's coverage and
+// pixels. Lanes evaluate the scalar operations in the scalar order, so every value is the one
+// rasterTriangle computes. On watt-kd-ks 1024² (147,456 triangles of ~7 pixels, ~50 ns each)
+// the per-triangle set-up, not the pixels, was most of the time. A triangle that is not small
+// (16 pixels or more a side, or coordinates beyond ±2³⁰) goes to rasterTriangle in its turn.
+template <class T, int Mode, bool Separate, bool KeepSurface>
+std::size_t rasterBatch(const RasterConfig& cfg, const TriangleRef<T>* tris, int count,
+                        Tile<T>& tile) {
+  std::size_t fragments = 0;
+  if constexpr (sizeof(T) != sizeof(float)) {
+    for (int l = 0; l < count; ++l)
+      fragments += rasterTriangle<T, Mode, Separate, KeepSurface>(cfg, tris[l], tile);
+    return fragments;
+  } else {
+    // The lanes' vertices, structure of arrays; lanes past count repeat triangle 0.
+    alignas(32) std::int32_t sx[3][8], sy[3][8];
+    alignas(32) float wx[3][8], wy[3][8], wz[3][8], ww[3][8];
+    for (int l = 0; l < 8; ++l) {
+      const TriangleRef<T>& tri = tris[l < count ? l : 0];
+      for (int i = 0; i < 3; ++i) {
+        const WindowPoint& w = *tri.v[i].window;
+        sx[i][l] = w.sx;
+        sy[i][l] = w.sy;
+        wx[i][l] = w.x;
+        wy[i][l] = w.y;
+        wz[i][l] = w.z;
+        ww[i][l] = w.invW;
       }
-      A0 = A0 * splat(invW[0]);
-      A1 = A1 * splat(invW[1]);
-      A2 = A2 * splat(invW[2]);
-      const F8 da01 = A0 - A1, da20 = A2 - A0;
-      p.cdx = da01 * splat(s.dy20Ooa) - da20 * splat(s.dy01Ooa);
-      p.cdy = da20 * splat(s.dx01Ooa) - da01 * splat(s.dx20Ooa);
-      p.c0 = A0 - (p.cdx * splat(s.x0Center) + p.cdy * splat(s.y0Center));
-    } else {
-      for (int k = 0; k < colorPlanes; ++k)
-        p.color[k] = plane<T>(s, a0[k] * invW[0], a1[k] * invW[1], a2[k] * invW[2]);
     }
-  }
-  if constexpr (KeepSurface) {
-    for (int k = 0; k < 6; ++k)
-      p.surface[k] =
-          plane<T>(s, v0.surface[k] * invW[0], v1.surface[k] * invW[1], v2.surface[k] * invW[2]);
-  }
-  if constexpr (Mode == 0) {
-    const T* f = tri.provoking + sideOffset;  // fragmentColor(provoking.color[side])
-    if constexpr (Separate) {
-      p.flat[0] = f[0] + f[4];
-      p.flat[1] = f[1] + f[5];
-      p.flat[2] = f[2] + f[6];
-      p.flat[3] = f[3];
-    } else {
-      for (int k = 0; k < 4; ++k) p.flat[k] = f[k];
+    I8 X[3], Y[3];
+    for (int i = 0; i < 3; ++i) {
+      __builtin_memcpy(&X[i], sx[i], sizeof X[i]);
+      __builtin_memcpy(&Y[i], sy[i], sizeof Y[i]);
     }
+    // Small (rasterTriangle's kSmall: extent under 2¹² subpixels) and every coordinate within
+    // ±2³⁰, so that no 32-bit value below overflows; the extents in unsigned (exact: max ≥ min).
+    const I8 minX = X[0] < X[1] ? (X[0] < X[2] ? X[0] : X[2]) : (X[1] < X[2] ? X[1] : X[2]);
+    const I8 maxX = X[0] > X[1] ? (X[0] > X[2] ? X[0] : X[2]) : (X[1] > X[2] ? X[1] : X[2]);
+    const I8 minY = Y[0] < Y[1] ? (Y[0] < Y[2] ? Y[0] : Y[2]) : (Y[1] < Y[2] ? Y[1] : Y[2]);
+    const I8 maxY = Y[0] > Y[1] ? (Y[0] > Y[2] ? Y[0] : Y[2]) : (Y[1] > Y[2] ? Y[1] : Y[2]);
+    const U8 kSmall = U8{} + (1u << 12), kRange = U8{} + (1u << 31), kHalf = U8{} + (1u << 30);
+    const I8 small = (U8(maxX) - U8(minX) < kSmall) & (U8(maxY) - U8(minY) < kSmall) &
+                     (U8(minX) + kHalf < kRange) & (U8(maxX) + kHalf < kRange) &
+                     (U8(minY) + kHalf < kRange) & (U8(maxY) + kHalf < kRange);
+    // Where small, |differences| < 2¹² and the area < 2²⁵: exact in 32 bits (else unused; the
+    // arithmetic is unsigned so that those lanes wrap instead of overflowing).
+    const I8 area = I8((U8(X[0]) - U8(X[1])) * (U8(Y[2]) - U8(Y[0])) -
+                       (U8(X[2]) - U8(X[0])) * (U8(Y[0]) - U8(Y[1])));
+    const I8 zero{};
+    const I8 turned = area < zero;
+    {
+      const I8 x0 = turned ? X[1] : X[0], x1 = turned ? X[0] : X[1];
+      const I8 y0 = turned ? Y[1] : Y[0], y1 = turned ? Y[0] : Y[1];
+      X[0] = x0;
+      X[1] = x1;
+      Y[0] = y0;
+      Y[1] = y1;
+    }
+    const bool bottomEdgeRule = cfg.yDown;
+    I8 dcdx[3], dcdy[3], origin[3];
+    const I8 adj = I8{} + (bottomEdgeRule ? 1 : 0);
+    I8 bx0 = minX >> kSubpixelBits, bx1 = (maxX - 1) >> kSubpixelBits;
+    I8 by0 = (minY + adj) >> kSubpixelBits, by1 = (maxY - 1 + adj) >> kSubpixelBits;
+    I8 draw = small & (area != zero) & (bx1 >= bx0) & (by1 >= by0);
+    const I8 tx0 = I8{} + tile.x0, ty0 = I8{} + tile.y0;
+    const I8 tx1 = I8{} + (tile.x1 - 1), ty1 = I8{} + (tile.y1 - 1);
+    bx0 = bx0 < tx0 ? tx0 : bx0;
+    by0 = by0 < ty0 ? ty0 : by0;
+    bx1 = bx1 > tx1 ? tx1 : bx1;
+    by1 = by1 > ty1 ? ty1 : by1;
+    draw = draw & (bx1 >= bx0) & (by1 >= by0);
+    const I8 ox = bx0 << kSubpixelBits, oy = by0 << kSubpixelBits;
+    for (int i = 0; i < 3; ++i) {
+      const int j = i == 2 ? 0 : i + 1;
+      dcdx[i] = Y[i] - Y[j];
+      dcdy[i] = X[i] - X[j];
+      const I8 tie = bottomEdgeRule ? dcdy[i] < zero : dcdy[i] > zero;
+      const I8 bias = ((dcdx[i] < zero) | ((dcdx[i] == zero) & tie)) & 1;
+      origin[i] =
+          I8(U8(dcdx[i]) * (U8(X[i]) - U8(ox)) - U8(dcdy[i]) * (U8(Y[i]) - U8(oy)) + U8(bias));
+    }
+
+    // planeSetup, the depth plane and the 1/w plane, lane by lane, v0 ↔ v1 where turned.
+    F8 vx[3], vy[3], vz[3], vw[3];
+    for (int i = 0; i < 3; ++i) {
+      vx[i] = load8(wx[i]);
+      vy[i] = load8(wy[i]);
+      vz[i] = load8(wz[i]);
+      vw[i] = load8(ww[i]);
+    }
+    const F8 x0 = turned ? vx[1] : vx[0], x1 = turned ? vx[0] : vx[1], x2 = vx[2];
+    const F8 y0 = turned ? vy[1] : vy[0], y1 = turned ? vy[0] : vy[1], y2 = vy[2];
+    const F8 z0 = turned ? vz[1] : vz[0], z1 = turned ? vz[0] : vz[1], z2 = vz[2];
+    const F8 i0 = turned ? vw[1] : vw[0], i1 = turned ? vw[0] : vw[1], i2 = vw[2];
+    const F8 half = splat(0.5f);
+    const F8 x0Center = x0 - half, y0Center = y0 - half;
+    const F8 dx01 = x0 - x1, dy01 = y0 - y1;
+    const F8 dx20 = x2 - x0, dy20 = y2 - y0;
+    const F8 e = dx01 * dy20;
+    const F8 f = dy01 * dx20;
+    const F8 ooa = splat(1.0f) / (e - f);
+    const F8 dx01Ooa = dx01 * ooa, dy01Ooa = dy01 * ooa;
+    const F8 dx20Ooa = dx20 * ooa, dy20Ooa = dy20 * ooa;
+    auto planeOf = [&](const F8& a0, const F8& a1, const F8& a2, F8& a, F8& dadx, F8& dady)
+                       LL_INLINE_LAMBDA {
+                         const F8 da01 = a0 - a1;
+                         const F8 da20 = a2 - a0;
+                         dadx = da01 * dy20Ooa - da20 * dy01Ooa;
+                         dady = da20 * dx01Ooa - da01 * dx20Ooa;
+                         a = a0 - (dadx * x0Center + dady * y0Center);
+                       };
+    alignas(32) float zp[3][8], wp[3][8], setup[6][8];
+    {
+      F8 a, dadx, dady;
+      planeOf(z0, z1, z2, a, dadx, dady);
+      store8(zp[0], a);
+      store8(zp[1], dadx);
+      store8(zp[2], dady);
+      planeOf(i0, i1, i2, a, dadx, dady);
+      store8(wp[0], a);
+      store8(wp[1], dadx);
+      store8(wp[2], dady);
+    }
+    const F8 fzero{};
+    const I8 finite = (dx01Ooa - dx01Ooa == fzero) & (dy01Ooa - dy01Ooa == fzero) &
+                      (dx20Ooa - dx20Ooa == fzero) & (dy20Ooa - dy20Ooa == fzero) &
+                      (x0Center - x0Center == fzero) & (y0Center - y0Center == fzero);
+    const F8 one = splat(1.0f);
+    const unsigned unitW = movemask8(finite & (i0 == one) & (i1 == one) & (i2 == one));
+    store8(setup[0], x0Center);
+    store8(setup[1], y0Center);
+    store8(setup[2], dx01Ooa);
+    store8(setup[3], dy01Ooa);
+    store8(setup[4], dx20Ooa);
+    store8(setup[5], dy20Ooa);
+
+    alignas(32) std::int32_t o[3][8], stepX[3][8], stepY[3][8], box[4][8];
+    for (int i = 0; i < 3; ++i) {
+      __builtin_memcpy(o[i], &origin[i], sizeof origin[i]);
+      const I8 x = dcdx[i] << kSubpixelBits, y = dcdy[i] << kSubpixelBits;
+      __builtin_memcpy(stepX[i], &x, sizeof x);
+      __builtin_memcpy(stepY[i], &y, sizeof y);
+    }
+    __builtin_memcpy(box[0], &bx0, sizeof bx0);
+    __builtin_memcpy(box[1], &by0, sizeof by0);
+    __builtin_memcpy(box[2], &bx1, sizeof bx1);
+    __builtin_memcpy(box[3], &by1, sizeof by1);
+    const unsigned smallLanes = movemask8(small), drawLanes = movemask8(draw);
+    const unsigned turnedLanes = movemask8(turned);
+
+    for (int l = 0; l < count; ++l) {
+      const TriangleRef<T>& tri = tris[l];
+      if (!(smallLanes >> l & 1)) {
+        fragments += rasterTriangle<T, Mode, Separate, KeepSurface>(cfg, tri, tile);
+        continue;
+      }
+      const bool isTurned = turnedLanes >> l & 1;
+      const bool front = cfg.yDown != isTurned;
+      if ((cfg.cull == CullMode::Back && !front) || (cfg.cull == CullMode::Front && front))
+        continue;
+      if (!(drawLanes >> l & 1)) continue;
+      const std::int32_t lo[3] = {o[0][l], o[1][l], o[2][l]};
+      const std::int32_t lx[3] = {stepX[0][l], stepX[1][l], stepX[2][l]};
+      const std::int32_t ly[3] = {stepY[0][l], stepY[1][l], stepY[2][l]};
+      const int columns = box[2][l] - box[0][l] + 1, rows = box[3][l] - box[1][l] + 1;
+      std::uint64_t coverage[kTileSize];
+      if (coverNarrow(lo, lx, ly, columns, rows, coverage) == 0) continue;
+      Planes<T> p;
+      p.z = {zp[0][l], zp[1][l], zp[2][l]};
+      p.w = {wp[0][l], wp[1][l], wp[2][l]};
+      const Setup<T> su{setup[0][l], setup[1][l], setup[2][l],
+                        setup[3][l], setup[4][l], setup[5][l]};
+      fragments += shadeTriangle<T, Mode, Separate, KeepSurface>(
+          cfg, tri, tile, isTurned ? 1 : 0, isTurned ? 0 : 1, front, su, p, unitW >> l & 1,
+          coverage, rows, box[0][l], box[1][l], box[3][l]);
+    }
+    return fragments;
   }
-  const std::size_t fragments = unitW ? shadePixels<T, Mode, Separate, true, KeepSurface>(
-                                            cfg, p, coverage, rows, int(bx0), int(by0), tile,
-                                            tri.object, tri.meshTriangle, front)
-                                      : shadePixels<T, Mode, Separate, false, KeepSurface>(
-                                            cfg, p, coverage, rows, int(bx0), int(by0), tile,
-                                            tri.object, tri.meshTriangle, front);
-  if (fragments > 0) {
-    const int begin = int(by0) - tile.y0, end = int(by1) + 1 - tile.y0;
-    if (begin < tile.dirtyBegin) tile.dirtyBegin = begin;
-    if (end > tile.dirtyEnd) tile.dirtyEnd = end;
-  }
-  return fragments;
 }
 
 template <class T, int Mode, bool Separate>
 RasterFn<T> pickSurface(bool keepSurface) {
-  return keepSurface ? &rasterTriangle<T, Mode, Separate, true>
-                     : &rasterTriangle<T, Mode, Separate, false>;
+  return keepSurface ? &rasterBatch<T, Mode, Separate, true>
+                     : &rasterBatch<T, Mode, Separate, false>;
 }
 
 // The frame's rasterizer (RasterConfig: flat / smooth / neither, separate, keepSurface).

@@ -576,6 +576,10 @@ class FastRenderer {
     clearTile(tile);
 
     std::size_t fragments = 0;
+    // Triangles go to the rasterizer kRasterBatch at a time, in submission order (their set-up
+    // is done side by side).
+    fast::TriangleRef<T> batch[fast::kRasterBatch];
+    int batched = 0;
     for (std::size_t c = 0; c < s.chunkCount; ++c) {
       const Chunk<T>& chunk = s.chunks[c];
       const std::uint32_t begin = chunk.offsets[tileIndex], end = chunk.offsets[tileIndex + 1];
@@ -590,7 +594,7 @@ class FastRenderer {
                                  std::size_t(next.vertex[i]) * std::size_t(colourStride_));
           }
         }
-        fast::TriangleRef<T> tri;
+        fast::TriangleRef<T>& tri = batch[batched];
         if (entry.index & kClippedBit) {
           const ClippedTriangle<T>& ct = chunk.clipped[entry.index & ~kClippedBit];
           for (int i = 0; i < 3; ++i)
@@ -603,9 +607,13 @@ class FastRenderer {
           tri.meshTriangle = std::int32_t(entry.index);
         }
         tri.object = std::int32_t(entry.object);
-        fragments += raster_(config_, tri, tile);
+        if (++batched == fast::kRasterBatch) {
+          fragments += raster_(config_, batch, batched, tile);
+          batched = 0;
+        }
       }
     }
+    if (batched > 0) fragments += raster_(config_, batch, batched, tile);
     if (phong_ && fragments > 0) lightPixels(tile, space.eye);
 
     fast::TileOutput<T> o;
