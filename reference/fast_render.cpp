@@ -585,8 +585,10 @@ class FastRenderer {
       const std::uint32_t begin = chunk.offsets[tileIndex], end = chunk.offsets[tileIndex + 1];
       for (std::uint32_t e = begin; e < end; ++e) {
         const BinEntry& entry = chunk.entries[e];
-        if (e + 1 < end) {  // the next triangle's vertices, while this one is drawn
-          const BinEntry& next = chunk.entries[e + 1];
+        // The vertices of the triangle a batch later, while this batch is drawn: prefetched
+        // only one entry ahead, they were still in flight when the batch's set-up read them.
+        if (e + fast::kRasterBatch < end) {
+          const BinEntry& next = chunk.entries[e + fast::kRasterBatch];
           for (int i = 0; i < 3; ++i) {
             __builtin_prefetch(&s.window[next.vertex[i]]);
             if (colourStride_ > 0)
