@@ -468,11 +468,28 @@ class FastRenderer {
     auto trianglesOf = [&](std::size_t object) {
       return s.objects[object].mesh ? s.objects[object].mesh->indices.size() / 3 : 0;
     };
+    // Each tile's count (at offsets[tile + 1]) as the triangles are binned: the counting sort's
+    // first pass, without a second walk over `binned`. Most triangles of a fine mesh touch one
+    // tile (watt-kd-ks 1024²: ~7 pixels each), so that case skips the loops over the box.
+    const std::size_t tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
+    chunk.offsets.assign(tiles + 1, 0);
+    std::uint32_t* count = chunk.offsets.data() + 1;
+    auto add = [&](const typename ThreadSpace<T>::Binned& b) {
+      binned.push_back(b);
+      if (b.tx0 == b.tx1 && b.ty0 == b.ty1) {
+        ++count[std::size_t(b.ty0 * tilesX_ + b.tx0)];
+        return;
+      }
+      for (int ty = b.ty0; ty <= b.ty1; ++ty)
+        for (int tx = b.tx0; tx <= b.tx1; ++tx) ++count[std::size_t(ty * tilesX_ + tx)];
+    };
     std::size_t o = chunk.firstObject, t = chunk.firstTriangle;
+    std::size_t objectTriangles = trianglesOf(o);
     for (std::size_t done = 0; done < chunk.triangles; ++done, ++t) {
-      while (t >= trianglesOf(o)) {  // the chunk goes on in the next object with triangles
+      while (t >= objectTriangles) {  // the chunk goes on in the next object with triangles
         ++o;
         t = 0;
+        objectTriangles = trianglesOf(o);
       }
       const ObjectData<T>& d = s.objects[o];
       const std::uint32_t* index = d.mesh->indices.data() + 3 * t;
@@ -486,7 +503,7 @@ class FastRenderer {
           x.entry = {std::uint32_t(t),
                      std::uint32_t(o),
                      {std::uint32_t(g0), std::uint32_t(g1), std::uint32_t(g2)}};
-          binned.push_back(x);
+          add(x);
         }
         continue;
       }
@@ -522,22 +539,24 @@ class FastRenderer {
         if (!tilesOf(ct.window[0], ct.window[1], ct.window[2], x)) continue;
         x.entry = {kClippedBit | std::uint32_t(chunk.clipped.size()), std::uint32_t(o), {0, 0, 0}};
         chunk.clipped.push_back(ct);
-        binned.push_back(x);
+        add(x);
       }
     }
     // Counting sort by tile, stable: each tile's entries stay in submission order.
-    const std::size_t tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
-    chunk.offsets.assign(tiles + 1, 0);
-    for (const auto& b : binned)
-      for (int ty = b.ty0; ty <= b.ty1; ++ty)
-        for (int tx = b.tx0; tx <= b.tx1; ++tx) ++chunk.offsets[std::size_t(ty * tilesX_ + tx) + 1];
     for (std::size_t i = 0; i < tiles; ++i) chunk.offsets[i + 1] += chunk.offsets[i];
     chunk.entries.resize(chunk.offsets[tiles]);
     space.fill.assign(chunk.offsets.begin(), chunk.offsets.end() - 1);
-    for (const auto& b : binned)
+    std::uint32_t* fill = space.fill.data();
+    BinEntry* entries = chunk.entries.data();
+    for (const auto& b : binned) {
+      if (b.tx0 == b.tx1 && b.ty0 == b.ty1) {
+        entries[fill[std::size_t(b.ty0 * tilesX_ + b.tx0)]++] = b.entry;
+        continue;
+      }
       for (int ty = b.ty0; ty <= b.ty1; ++ty)
         for (int tx = b.tx0; tx <= b.tx1; ++tx)
-          chunk.entries[space.fill[std::size_t(ty * tilesX_ + tx)]++] = b.entry;
+          entries[fill[std::size_t(ty * tilesX_ + tx)]++] = b.entry;
+    }
   }
 
   fast::VertexRef<T> meshVertex(std::size_t g) const {
