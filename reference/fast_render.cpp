@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <barrier>
 #include <cstring>
 #include <thread>
 #include <type_traits>
@@ -143,32 +144,38 @@ void onThreads(int threads, F&& f) {
   for (std::thread& t : pool) t.join();
 }
 
-// Runs f(thread, item) for every item in [0, n) on up to `threads` threads. Each thread starts on
-// its own contiguous share (the vertices a thread transforms are then mostly the ones it bins,
-// in its own cache), and a thread whose share is done takes the others' remaining items one at
-// a time, so a thread the system delays does not hold the frame back. Which thread draws an item
-// never changes the result (every item writes its own outputs).
-template <class F>
-void forEachItem(int threads, std::size_t n, F&& f) {
-  if (n == 0) return;
-  const int t = int(std::min<std::size_t>(std::size_t(std::max(threads, 1)), n));
+// The items [0, n) of one stage, shared by `threads` threads. Each thread starts on its own
+// contiguous share (the vertices a thread transforms are then mostly the ones it bins, in its
+// own cache), and a thread whose share is done takes the others' remaining items one at a time,
+// so a thread the system delays does not hold the frame back. Which thread draws an item never
+// changes the result (every item writes its own outputs).
+class ItemQueue {
+ public:
+  ItemQueue(int threads, std::size_t n) : shares_(std::size_t(std::max(threads, 1))) {
+    const std::size_t t = shares_.size();
+    for (std::size_t k = 0; k < t; ++k) {
+      shares_[k].next = n * k / t;
+      shares_[k].end = n * (k + 1) / t;
+    }
+  }
+  // f(thread, item) for every item this thread gets.
+  template <class F>
+  void run(int thread, F&& f) {
+    const std::size_t t = shares_.size();
+    for (std::size_t j = 0; j < t; ++j) {
+      Share& share = shares_[(std::size_t(thread) + j) % t];
+      for (std::size_t i; (i = share.next.fetch_add(1, std::memory_order_relaxed)) < share.end;)
+        f(thread, i);
+    }
+  }
+
+ private:
   struct alignas(64) Share {
     std::atomic<std::size_t> next{0};
     std::size_t end = 0;
   };
-  std::vector<Share> shares(static_cast<std::size_t>(t));
-  for (int k = 0; k < t; ++k) {
-    shares[std::size_t(k)].next = n * std::size_t(k) / std::size_t(t);
-    shares[std::size_t(k)].end = n * std::size_t(k + 1) / std::size_t(t);
-  }
-  onThreads(t, [&](int thread) {
-    for (int j = 0; j < t; ++j) {
-      Share& share = shares[std::size_t((thread + j) % t)];
-      for (std::size_t i; (i = share.next.fetch_add(1, std::memory_order_relaxed)) < share.end;)
-        f(thread, i);
-    }
-  });
-}
+  std::vector<Share> shares_;
+};
 
 // Resizes a buffer that every pixel will be written into (no clearing needed), or frees it.
 template <class V>
@@ -201,18 +208,24 @@ class FastRenderer {
     const std::size_t vertexItems = s.vertexWork.size();
     const std::size_t chunks = s.chunkCount;
     const std::size_t tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
-    // 1. Vertices.
-    forEachItem(threads_, vertexItems, [&](int thread, std::size_t i) {
-      vertices(s.vertexWork[i], s.threads[std::size_t(thread)]->eye);
-    });
-    // 2. Triangles into tiles.
-    forEachItem(threads_, chunks, [&](int thread, std::size_t i) {
-      bin(s.chunks[i], *s.threads[std::size_t(thread)]);
-    });
-    // 3. Tiles.
+    // The three stages on the same threads, a barrier between them: starting and joining a
+    // thread costs ~66 µs here (2-vCPU VM, measured), paid once a frame instead of once a stage.
+    ItemQueue vertexQueue(threads_, vertexItems), chunkQueue(threads_, chunks),
+        tileQueue(threads_, tiles);
     std::vector<std::size_t> fragments(std::size_t(threads_), 0);
-    forEachItem(threads_, tiles, [&](int thread, std::size_t i) {
-      fragments[std::size_t(thread)] += drawTile(i, *s.threads[std::size_t(thread)]);
+    std::barrier stageDone(threads_);
+    onThreads(threads_, [&](int thread) {
+      ThreadSpace<T>& space = *s.threads[std::size_t(thread)];
+      // 1. Vertices.
+      vertexQueue.run(thread, [&](int, std::size_t i) { vertices(s.vertexWork[i], space.eye); });
+      stageDone.arrive_and_wait();
+      // 2. Triangles into tiles.
+      chunkQueue.run(thread, [&](int, std::size_t i) { bin(s.chunks[i], space); });
+      stageDone.arrive_and_wait();
+      // 3. Tiles.
+      tileQueue.run(thread, [&](int, std::size_t i) {
+        fragments[std::size_t(thread)] += drawTile(i, space);
+      });
     });
     out_.fragments = 0;
     for (std::size_t f : fragments) out_.fragments += f;
