@@ -821,6 +821,10 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
                                                        unitW, coverage, rows, bx0, by0, by1);
 }
 
+// rasterBatch reads a WindowPoint as 8 lanes: x, y, z, 1/w, sx, sy, …
+static_assert(sizeof(WindowPoint) == 32 && offsetof(WindowPoint, sx) == 16 &&
+              offsetof(WindowPoint, sy) == 20);
+
 // Up to 8 triangles, drawn in their order, their set-up done side by side: one lane per
 // triangle (the 32-bit integer set-up of rasterTriangle's small triangles, and the float
 // planeSetup, depth and 1/w planes, one division for 8), then each triangle's coverage and
@@ -837,25 +841,36 @@ std::size_t rasterBatch(const RasterConfig& cfg, const TriangleRef<T>* tris, int
       fragments += rasterTriangle<T, Mode, Separate, KeepSurface>(cfg, tris[l], tile);
     return fragments;
   } else {
-    // The lanes' vertices, structure of arrays; lanes past count repeat triangle 0.
-    alignas(32) std::int32_t sx[3][8], sy[3][8];
-    alignas(32) float wx[3][8], wy[3][8], wz[3][8], ww[3][8];
-    for (int l = 0; l < 8; ++l) {
-      const TriangleRef<T>& tri = tris[l < count ? l : 0];
-      for (int i = 0; i < 3; ++i) {
-        const WindowPoint& w = *tri.v[i].window;
-        sx[i][l] = w.sx;
-        sy[i][l] = w.sy;
-        wx[i][l] = w.x;
-        wy[i][l] = w.y;
-        wz[i][l] = w.z;
-        ww[i][l] = w.invW;
-      }
-    }
+    // The lanes' vertices, structure of arrays: each WindowPoint is 8 values of 32 bits (x, y, z,
+    // 1/w, sx, sy, mask, padding), so vertex i of the 8 triangles is an 8 × 8 transpose of 8
+    // loads (24 shuffles) instead of 48 scalar loads and stores. Lanes past count repeat
+    // triangle 0.
+    F8 vx[3], vy[3], vz[3], vw[3];
     I8 X[3], Y[3];
     for (int i = 0; i < 3; ++i) {
-      __builtin_memcpy(&X[i], sx[i], sizeof X[i]);
-      __builtin_memcpy(&Y[i], sy[i], sizeof Y[i]);
+      F8 r[8];
+      for (int l = 0; l < 8; ++l)
+        r[l] = load8(reinterpret_cast<const float*>(tris[l < count ? l : 0].v[i].window));
+      F8 t[8], u[8];
+      for (int k = 0; k < 4; ++k) {  // unpacklo / unpackhi of rows 2k, 2k + 1
+        t[2 * k] = __builtin_shufflevector(r[2 * k], r[2 * k + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[2 * k + 1] = __builtin_shufflevector(r[2 * k], r[2 * k + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+      }
+      for (int k = 0; k < 2; ++k) {  // shuffle_ps 0x44 / 0xEE of rows 4k…4k + 3
+        u[4 * k] = __builtin_shufflevector(t[4 * k], t[4 * k + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * k + 1] = __builtin_shufflevector(t[4 * k], t[4 * k + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+        u[4 * k + 2] =
+            __builtin_shufflevector(t[4 * k + 1], t[4 * k + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * k + 3] =
+            __builtin_shufflevector(t[4 * k + 1], t[4 * k + 3], 2, 3, 10, 11, 6, 7, 14, 15);
+      }
+      // permute2f128 0x20 (x, y, z, 1/w) and 0x31 (sx, sy).
+      vx[i] = __builtin_shufflevector(u[0], u[4], 0, 1, 2, 3, 8, 9, 10, 11);
+      vy[i] = __builtin_shufflevector(u[1], u[5], 0, 1, 2, 3, 8, 9, 10, 11);
+      vz[i] = __builtin_shufflevector(u[2], u[6], 0, 1, 2, 3, 8, 9, 10, 11);
+      vw[i] = __builtin_shufflevector(u[3], u[7], 0, 1, 2, 3, 8, 9, 10, 11);
+      X[i] = I8(__builtin_shufflevector(u[0], u[4], 4, 5, 6, 7, 12, 13, 14, 15));
+      Y[i] = I8(__builtin_shufflevector(u[1], u[5], 4, 5, 6, 7, 12, 13, 14, 15));
     }
     // Small (rasterTriangle's kSmall: extent under 2¹² subpixels) and every coordinate within
     // ±2³⁰, so that no 32-bit value below overflows; the extents in unsigned (exact: max ≥ min).
@@ -906,13 +921,6 @@ std::size_t rasterBatch(const RasterConfig& cfg, const TriangleRef<T>* tris, int
     }
 
     // planeSetup, the depth plane and the 1/w plane, lane by lane, v0 ↔ v1 where turned.
-    F8 vx[3], vy[3], vz[3], vw[3];
-    for (int i = 0; i < 3; ++i) {
-      vx[i] = load8(wx[i]);
-      vy[i] = load8(wy[i]);
-      vz[i] = load8(wz[i]);
-      vw[i] = load8(ww[i]);
-    }
     const F8 x0 = turned ? vx[1] : vx[0], x1 = turned ? vx[0] : vx[1], x2 = vx[2];
     const F8 y0 = turned ? vy[1] : vy[0], y1 = turned ? vy[0] : vy[1], y2 = vy[2];
     const F8 z0 = turned ? vz[1] : vz[0], z1 = turned ? vz[0] : vz[1], z2 = vz[2];
