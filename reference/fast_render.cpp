@@ -210,11 +210,14 @@ class FastRenderer {
     const std::size_t tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
     // The three stages on the same threads, a barrier between them: starting and joining a
     // thread costs ~66 µs here (2-vCPU VM, measured), paid once a frame instead of once a stage.
-    ItemQueue vertexQueue(threads_, vertexItems), chunkQueue(threads_, chunks),
-        tileQueue(threads_, tiles);
-    std::vector<std::size_t> fragments(std::size_t(threads_), 0);
-    std::barrier stageDone(threads_);
-    onThreads(threads_, [&](int thread) {
+    // No more threads than the largest stage has items (a tiny frame stays on one thread).
+    const int workers = int(std::min<std::size_t>(
+        std::size_t(threads_), std::max({vertexItems, chunks, tiles, std::size_t(1)})));
+    ItemQueue vertexQueue(workers, vertexItems), chunkQueue(workers, chunks),
+        tileQueue(workers, tiles);
+    std::vector<std::size_t> fragments(std::size_t(workers), 0);
+    std::barrier stageDone(workers);
+    onThreads(workers, [&](int thread) {
       ThreadSpace<T>& space = *s.threads[std::size_t(thread)];
       // 1. Vertices.
       vertexQueue.run(thread, [&](int, std::size_t i) { vertices(s.vertexWork[i], space.eye); });
