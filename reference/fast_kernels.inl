@@ -93,6 +93,18 @@ LL_INLINE unsigned movemask8(const I8& m) {
   return bits;
 #endif
 }
+// Bit l set when lane l is negative (its sign bit).
+LL_INLINE unsigned signs8(const I8& v) {
+#if LIGHTLAB_FAST_AVX2
+  return unsigned(_mm256_movemask_ps(reinterpret_cast<__m256>(v)));
+#else
+  std::int32_t lanes[8];  // through an array, as movemask8
+  __builtin_memcpy(lanes, &v, sizeof lanes);
+  unsigned bits = 0;
+  for (int l = 0; l < 8; ++l) bits |= (lanes[l] < 0 ? 1u : 0u) << l;
+  return bits;
+#endif
+}
 
 // snap (raster.cpp): (x − 0.5)·256 in float, then lrintf, which is cvtss2si to 64 bits, cut to
 // 32. cvtps2dq gives the same for every |value| < 2³¹ and 0x80000000 otherwise; those lanes
@@ -581,21 +593,35 @@ LL_INLINE std::size_t shadePixels(const RasterConfig& cfg, const Planes<T>& p,
 LL_INLINE std::uint64_t coverNarrow(const std::int32_t origin[3], const std::int32_t stepX[3],
                                     const std::int32_t stepY[3], int columns, int rows,
                                     std::uint64_t* coverage) {
+  // E > 0 ⟺ E − 1 ≥ 0 (integers): the three tests are the sign bit of
+  // (E₀ − 1) | (E₁ − 1) | (E₂ − 1), two ORs instead of three compares and two ANDs a row.
   std::uint64_t any = 0;
   const int groups = (columns + 7) / 8;
   const I8 lane{0, 1, 2, 3, 4, 5, 6, 7};
   I8 rowStep[3], start[3];
   for (int i = 0; i < 3; ++i) {
     rowStep[i] = I8{} + stepY[i];
-    start[i] = (I8{} + origin[i]) - lane * stepX[i];
+    start[i] = (I8{} + (origin[i] - 1)) - lane * stepX[i];
   }
-  const I8 zero{};
+  if (groups == 1) {  // a box of ≤ 8 columns (most small triangles): one mask a row
+    const unsigned valid = (1u << columns) - 1u;
+    I8 e0 = start[0], e1 = start[1], e2 = start[2];
+    for (int y = 0; y < rows; ++y) {
+      const std::uint64_t bits = ~signs8(e0 | e1 | e2) & valid;
+      e0 += rowStep[0];
+      e1 += rowStep[1];
+      e2 += rowStep[2];
+      coverage[y] = bits;
+      any |= bits;
+    }
+    return any;
+  }
   for (int g = 0; g < groups; ++g) {
     I8 e[3];
     for (int i = 0; i < 3; ++i) e[i] = start[i] - stepX[i] * (8 * g);
     const unsigned valid = columns - 8 * g < 8 ? (1u << (columns - 8 * g)) - 1u : 0xFFu;
     for (int y = 0; y < rows; ++y) {
-      const std::uint64_t bits = movemask8((e[0] > zero) & (e[1] > zero) & (e[2] > zero)) & valid;
+      const std::uint64_t bits = ~signs8(e[0] | e[1] | e[2]) & valid;
       e[0] += rowStep[0];
       e[1] += rowStep[1];
       e[2] += rowStep[2];
