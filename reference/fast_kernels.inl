@@ -93,6 +93,18 @@ LL_INLINE unsigned movemask8(const I8& m) {
   return bits;
 #endif
 }
+// Bit l set when lane l is negative (its sign bit).
+LL_INLINE unsigned signs8(const I8& v) {
+#if LIGHTLAB_FAST_AVX2
+  return unsigned(_mm256_movemask_ps(reinterpret_cast<__m256>(v)));
+#else
+  std::int32_t lanes[8];  // through an array, as movemask8
+  __builtin_memcpy(lanes, &v, sizeof lanes);
+  unsigned bits = 0;
+  for (int l = 0; l < 8; ++l) bits |= (lanes[l] < 0 ? 1u : 0u) << l;
+  return bits;
+#endif
+}
 
 // snap (raster.cpp): (x − 0.5)·256 in float, then lrintf, which is cvtss2si to 64 bits, cut to
 // 32. cvtps2dq gives the same for every |value| < 2³¹ and 0x80000000 otherwise; those lanes
@@ -426,10 +438,14 @@ LL_INLINE T sqrtT(T x) {
 
 // depthToUnorm24: clamp to [0, 1] (std::clamp: NaN stays NaN), ·(2²⁴ − 1) rounded, lrintf
 // (cvtss2si to 64 bits), cut to 32.
+// The clamp as maxss(0, minss(1, z)): minss(a, b) = a < b ? a : b and maxss(a, b) = a > b ? a : b
+// return b when unordered, so NaN and −0 pass as std::clamp passes them (z < 0 implies
+// min(1, z) = z). GCC compiled the ternaries to two compare-and-branch pairs (3.4 % of the
+// samples of Reference/watt-kd-ks/1024).
 LL_INLINE std::uint32_t depth24(float z) {
-  const float clamped = z < 0.0f ? 0.0f : (1.0f < z ? 1.0f : z);
-  const float scaled = clamped * 16777215.0f;
-  return static_cast<std::uint32_t>(_mm_cvtss_si64(_mm_set_ss(scaled)));
+  const __m128 clamped = _mm_max_ss(_mm_setzero_ps(), _mm_min_ss(_mm_set_ss(1.0f), _mm_set_ss(z)));
+  const __m128 scaled = _mm_mul_ss(clamped, _mm_set_ss(16777215.0f));
+  return static_cast<std::uint32_t>(_mm_cvtss_si64(scaled));
 }
 
 // toUnorm8: clamp (NaN and −0 to 0), ·255 rounded in T, nearbyint (ties to even).
@@ -571,150 +587,66 @@ LL_INLINE std::size_t shadePixels(const RasterConfig& cfg, const Planes<T>& p,
   return fragments;
 }
 
-// Mode (0 flat, 1 smooth, 2 none), Separate and KeepSurface are the frame's (RasterConfig's
-// flat/smooth, separate, keepSurface), fixed at compile time so that the shading is inlined
-// with the triangle's planes in registers: a call through a pointer chosen per triangle, with
-// the planes passed in memory, cost more than the shading of a small triangle's few pixels.
-template <class T, int Mode, bool Separate, bool KeepSurface>
-std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, Tile<T>& tile) {
-  // snapTriangle, setupTriangle: area in fixed point, turned when negative (v0 ↔ v1).
-  std::int64_t X[3] = {tri.v[0].window->sx, tri.v[1].window->sx, tri.v[2].window->sx};
-  std::int64_t Y[3] = {tri.v[0].window->sy, tri.v[1].window->sy, tri.v[2].window->sy};
-  const std::int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
-  if (area == 0) return 0;
-  const bool ccwIsFront = cfg.yDown;
-  int first = 0, second = 1;  // the input vertices llvmpipe uses as v0, v1
-  bool front = ccwIsFront;
-  if (area < 0) {
-    std::int64_t t = X[0];
-    X[0] = X[1];
-    X[1] = t;
-    t = Y[0];
-    Y[0] = Y[1];
-    Y[1] = t;
-    first = 1;
-    second = 0;
-    front = !ccwIsFront;
-  }
-  if ((cfg.cull == CullMode::Back && !front) || (cfg.cull == CullMode::Front && front)) return 0;
-
-  // setupEdges: E = c − dcdx·256·px + dcdy·256·py > 0, the tie bias in c.
-  const bool bottomEdgeRule = cfg.yDown;
-  std::int64_t c[3], dcdx[3], dcdy[3];
-  for (int i = 0; i < 3; ++i) {
-    const int j = i == 2 ? 0 : i + 1;
-    dcdx[i] = Y[i] - Y[j];
-    dcdy[i] = X[i] - X[j];
-    c[i] = dcdx[i] * X[i] - dcdy[i] * Y[i];
-    if (dcdx[i] < 0) {
-      ++c[i];
-    } else if (dcdx[i] == 0) {
-      if (bottomEdgeRule ? dcdy[i] < 0 : dcdy[i] > 0) ++c[i];
-    }
-  }
-  const std::int64_t adj = bottomEdgeRule ? 1 : 0;
-  const std::int64_t minX = X[0] < X[1] ? (X[0] < X[2] ? X[0] : X[2]) : (X[1] < X[2] ? X[1] : X[2]);
-  const std::int64_t maxX = X[0] > X[1] ? (X[0] > X[2] ? X[0] : X[2]) : (X[1] > X[2] ? X[1] : X[2]);
-  const std::int64_t minY = Y[0] < Y[1] ? (Y[0] < Y[2] ? Y[0] : Y[2]) : (Y[1] < Y[2] ? Y[1] : Y[2]);
-  const std::int64_t maxY = Y[0] > Y[1] ? (Y[0] > Y[2] ? Y[0] : Y[2]) : (Y[1] > Y[2] ? Y[1] : Y[2]);
-  // The box (setupEdges), cut to the tile (which lies inside the framebuffer).
-  std::int64_t bx0 = minX >> kSubpixelBits, bx1 = (maxX - 1) >> kSubpixelBits;
-  std::int64_t by0 = (minY + adj) >> kSubpixelBits, by1 = (maxY - 1 + adj) >> kSubpixelBits;
-  if (bx1 < bx0 || by1 < by0) return 0;  // setupTriangle: an empty box draws nothing
-  if (bx0 < tile.x0) bx0 = tile.x0;
-  if (by0 < tile.y0) by0 = tile.y0;
-  if (bx1 > tile.x1 - 1) bx1 = tile.x1 - 1;
-  if (by1 > tile.y1 - 1) by1 = tile.y1 - 1;
-  if (bx1 < bx0 || by1 < by0) return 0;
-
-  // Coverage, one 64-bit mask per row of the box (at most a tile: 64 × 64): the three
-  // E_i(px, py) = c_i − dcdx_i·256·px + dcdy_i·256·py > 0, exact integers. Where every value
-  // over the box (linear, so bounded by its corners, the last 8-pixel group included) is within
-  // ±2²⁹: 8 pixels at a time in 32 bits, a row a step; else one at a time in 64.
-  const std::int64_t kOne = std::int64_t(1) << kSubpixelBits;
-  std::int64_t stepX[3], stepY[3], origin[3];  // origin: E at (bx0, by0)
-  for (int i = 0; i < 3; ++i) {
-    stepX[i] = dcdx[i] * kOne;
-    stepY[i] = dcdy[i] * kOne;
-    origin[i] = c[i] - stepX[i] * bx0 + stepY[i] * by0;
-  }
-  const int columns = int(bx1 - bx0 + 1), rows = int(by1 - by0 + 1);
-  const int groups = (columns + 7) / 8;
-  const std::int64_t lastX = std::int64_t(groups) * 8 - 1, lastY = rows - 1;
-  bool narrow = true;
-  constexpr std::int64_t kLimit = std::int64_t(1) << 29;
-  for (int i = 0; i < 3; ++i) {
-    const std::int64_t right = origin[i] - stepX[i] * lastX, down = stepY[i] * lastY;
-    const std::int64_t lo = (origin[i] < right ? origin[i] : right) + (down < 0 ? down : 0);
-    const std::int64_t hi = (origin[i] > right ? origin[i] : right) + (down > 0 ? down : 0);
-    narrow = narrow && lo > -kLimit && hi < kLimit;
-  }
-  std::uint64_t coverage[kTileSize];
+// Coverage of a narrow box (every E over it, the last 8-pixel group included, within ±2²⁹):
+// 8 pixels at a time in 32 bits, a row a step. stepX · 8g fits too: 8g ≤ lastX − 7. Returns the
+// union of the rows' masks.
+LL_INLINE std::uint64_t coverNarrow(const std::int32_t origin[3], const std::int32_t stepX[3],
+                                    const std::int32_t stepY[3], int columns, int rows,
+                                    std::uint64_t* coverage) {
+  // E > 0 ⟺ E − 1 ≥ 0 (integers): the three tests are the sign bit of
+  // (E₀ − 1) | (E₁ − 1) | (E₂ − 1), two ORs instead of three compares and two ANDs a row.
   std::uint64_t any = 0;
-  if (narrow) {
-    const I8 lane{0, 1, 2, 3, 4, 5, 6, 7};
-    I8 rowStep[3], start[3];
-    for (int i = 0; i < 3; ++i) {
-      rowStep[i] = I8{} + std::int32_t(stepY[i]);
-      start[i] = (I8{} + std::int32_t(origin[i])) - lane * std::int32_t(stepX[i]);
-    }
-    const I8 zero{};
-    for (int g = 0; g < groups; ++g) {
-      I8 e[3];
-      for (int i = 0; i < 3; ++i) e[i] = start[i] - std::int32_t(stepX[i] * (8 * g));
-      const unsigned valid = columns - 8 * g < 8 ? (1u << (columns - 8 * g)) - 1u : 0xFFu;
-      for (int y = 0; y < rows; ++y) {
-        const std::uint64_t bits = movemask8((e[0] > zero) & (e[1] > zero) & (e[2] > zero)) & valid;
-        e[0] += rowStep[0];
-        e[1] += rowStep[1];
-        e[2] += rowStep[2];
-        coverage[y] = g == 0 ? bits : coverage[y] | bits << (8 * g);
-        any |= bits;
-      }
-    }
-  } else {
+  const int groups = (columns + 7) / 8;
+  const I8 lane{0, 1, 2, 3, 4, 5, 6, 7};
+  I8 rowStep[3], start[3];
+  for (int i = 0; i < 3; ++i) {
+    rowStep[i] = I8{} + stepY[i];
+    start[i] = (I8{} + (origin[i] - 1)) - lane * stepX[i];
+  }
+  if (groups == 1) {  // a box of ≤ 8 columns (most small triangles): one mask a row
+    const unsigned valid = (1u << columns) - 1u;
+    I8 e0 = start[0], e1 = start[1], e2 = start[2];
     for (int y = 0; y < rows; ++y) {
-      std::int64_t e[3];
-      for (int i = 0; i < 3; ++i) e[i] = origin[i] + stepY[i] * y;
-      std::uint64_t bits = 0;
-      for (int x = 0; x < columns; ++x) {
-        if ((e[0] > 0) & (e[1] > 0) & (e[2] > 0)) bits |= std::uint64_t(1) << x;
-        e[0] -= stepX[0];
-        e[1] -= stepX[1];
-        e[2] -= stepX[2];
-      }
+      const std::uint64_t bits = ~signs8(e0 | e1 | e2) & valid;
+      e0 += rowStep[0];
+      e1 += rowStep[1];
+      e2 += rowStep[2];
       coverage[y] = bits;
       any |= bits;
     }
+    return any;
   }
-  if (any == 0) return 0;  // slivers, and boxes reaching into tiles the triangle does not
+  for (int g = 0; g < groups; ++g) {
+    I8 e[3];
+    for (int i = 0; i < 3; ++i) e[i] = start[i] - stepX[i] * (8 * g);
+    const unsigned valid = columns - 8 * g < 8 ? (1u << (columns - 8 * g)) - 1u : 0xFFu;
+    for (int y = 0; y < rows; ++y) {
+      const std::uint64_t bits = ~signs8(e[0] | e[1] | e[2]) & valid;
+      e[0] += rowStep[0];
+      e[1] += rowStep[1];
+      e[2] += rowStep[2];
+      coverage[y] = g == 0 ? bits : coverage[y] | bits << (8 * g);
+      any |= bits;
+    }
+  }
+  return any;
+}
 
-  // The planes (Rasterizer::triangle), from the vertices in llvmpipe's order.
+// The rest of Rasterizer::triangle once the coverage, the geometry's setup (s) and the planes
+// of depth and 1/w (p.z, p.w unless unitW) are known: the attribute planes, then the pixels.
+template <class T, int Mode, bool Separate, bool KeepSurface>
+LL_INLINE std::size_t shadeTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri,
+                                    Tile<T>& tile, int first, int second, bool front,
+                                    const Setup<T>& s, Planes<T>& p, bool unitW,
+                                    const std::uint64_t* coverage, int rows, std::int64_t bx0,
+                                    std::int64_t by0, std::int64_t by1) {
   const VertexRef<T>& v0 = tri.v[first];
   const VertexRef<T>& v1 = tri.v[second];
   const VertexRef<T>& v2 = tri.v[2];
-  const WindowPoint& w0 = *v0.window;
-  const WindowPoint& w1 = *v1.window;
-  const WindowPoint& w2 = *v2.window;
+  const T invW[3] = {T(v0.window->invW), T(v1.window->invW), T(v2.window->invW)};
   const int side = cfg.twoSide && !front ? 1 : 0;  // lp_twoside
   const std::ptrdiff_t sideOffset = std::ptrdiff_t(side) * cfg.colourSideStride;
   constexpr int colorPlanes = Separate ? 8 : 4;
-  Planes<T> p;
-  const Setup<float> geometry = planeSetup<float>(w0, w1, w2);
-  p.z = plane<float>(geometry, w0.z, w1.z, w2.z);  // depth: the float plane of the window z
-  Setup<T> s;  // the attributes: in T, from the same float positions
-  if constexpr (sizeof(T) == sizeof(float))
-    s = geometry;
-  else
-    s = planeSetup<T>(w0, w1, w2);
-  const T invW[3] = {T(w0.invW), T(w1.invW), T(w2.invW)};
-  // 1/w of every pixel is exactly 1 when the three 1/w are (ortho) and the setup is finite: the
-  // plane of 1/w is then a0 = 1 with slopes ±0, fma(±0, py, fma(±0, px, 1)) = 1, 1/1 = 1, a·1 = a.
-  const bool finite = s.dx01Ooa - s.dx01Ooa == T(0) && s.dy01Ooa - s.dy01Ooa == T(0) &&
-                      s.dx20Ooa - s.dx20Ooa == T(0) && s.dy20Ooa - s.dy20Ooa == T(0) &&
-                      s.x0Center - s.x0Center == T(0) && s.y0Center - s.y0Center == T(0);
-  const bool unitW = finite && invW[0] == T(1) && invW[1] == T(1) && invW[2] == T(1);
-  if (!unitW) p.w = plane<T>(s, invW[0], invW[1], invW[2]);
   if constexpr (Mode == 1) {
     const T* a0 = v0.colour + sideOffset;
     const T* a1 = v1.colour + sideOffset;
@@ -773,10 +705,342 @@ std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, T
   return fragments;
 }
 
+// Mode (0 flat, 1 smooth, 2 none), Separate and KeepSurface are the frame's (RasterConfig's
+// flat/smooth, separate, keepSurface), fixed at compile time so that the shading is inlined
+// with the triangle's planes in registers: a call through a pointer chosen per triangle, with
+// the planes passed in memory, cost more than the shading of a small triangle's few pixels.
+template <class T, int Mode, bool Separate, bool KeepSurface>
+std::size_t rasterTriangle(const RasterConfig& cfg, const TriangleRef<T>& tri, Tile<T>& tile) {
+  // snapTriangle, setupTriangle: area in fixed point, turned when negative (v0 ↔ v1).
+  std::int64_t X[3] = {tri.v[0].window->sx, tri.v[1].window->sx, tri.v[2].window->sx};
+  std::int64_t Y[3] = {tri.v[0].window->sy, tri.v[1].window->sy, tri.v[2].window->sy};
+  const std::int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
+  if (area == 0) return 0;
+  // The turn as selects, not a branch: on a closed mesh drawn without culling half the
+  // triangles face away, in no order the predictor can learn.
+  const bool turned = area < 0;
+  const int first = turned ? 1 : 0, second = turned ? 0 : 1;  // llvmpipe's v0, v1
+  const bool front = cfg.yDown != turned;                     // ccw is front when yDown
+  {
+    const std::int64_t x0 = turned ? X[1] : X[0], x1 = turned ? X[0] : X[1];
+    const std::int64_t y0 = turned ? Y[1] : Y[0], y1 = turned ? Y[0] : Y[1];
+    X[0] = x0;
+    X[1] = x1;
+    Y[0] = y0;
+    Y[1] = y1;
+  }
+  if ((cfg.cull == CullMode::Back && !front) || (cfg.cull == CullMode::Front && front)) return 0;
+
+  // setupEdges: E = c − dcdx·256·px + dcdy·256·py > 0, the tie bias (0 or 1, as a value
+  // rather than a branch: its sign tests are as unpredictable as the turn) in c.
+  const bool bottomEdgeRule = cfg.yDown;
+  std::int64_t dcdx[3], dcdy[3], bias[3];
+  for (int i = 0; i < 3; ++i) {
+    const int j = i == 2 ? 0 : i + 1;
+    dcdx[i] = Y[i] - Y[j];
+    dcdy[i] = X[i] - X[j];
+    const bool tie = bottomEdgeRule ? dcdy[i] < 0 : dcdy[i] > 0;
+    bias[i] = std::int64_t((dcdx[i] < 0) | ((dcdx[i] == 0) & tie));
+  }
+  const std::int64_t adj = bottomEdgeRule ? 1 : 0;
+  const std::int64_t minX = X[0] < X[1] ? (X[0] < X[2] ? X[0] : X[2]) : (X[1] < X[2] ? X[1] : X[2]);
+  const std::int64_t maxX = X[0] > X[1] ? (X[0] > X[2] ? X[0] : X[2]) : (X[1] > X[2] ? X[1] : X[2]);
+  const std::int64_t minY = Y[0] < Y[1] ? (Y[0] < Y[2] ? Y[0] : Y[2]) : (Y[1] < Y[2] ? Y[1] : Y[2]);
+  const std::int64_t maxY = Y[0] > Y[1] ? (Y[0] > Y[2] ? Y[0] : Y[2]) : (Y[1] > Y[2] ? Y[1] : Y[2]);
+  // The box (setupEdges), cut to the tile (which lies inside the framebuffer).
+  std::int64_t bx0 = minX >> kSubpixelBits, bx1 = (maxX - 1) >> kSubpixelBits;
+  std::int64_t by0 = (minY + adj) >> kSubpixelBits, by1 = (maxY - 1 + adj) >> kSubpixelBits;
+  if (bx1 < bx0 || by1 < by0) return 0;  // setupTriangle: an empty box draws nothing
+  if (bx0 < tile.x0) bx0 = tile.x0;
+  if (by0 < tile.y0) by0 = tile.y0;
+  if (bx1 > tile.x1 - 1) bx1 = tile.x1 - 1;
+  if (by1 > tile.y1 - 1) by1 = tile.y1 - 1;
+  if (bx1 < bx0 || by1 < by0) return 0;
+
+  // Coverage, one 64-bit mask per row of the box (at most a tile: 64 × 64): the three
+  // E_i(px, py) = c_i − dcdx_i·256·px + dcdy_i·256·py > 0, exact integers. Where every value
+  // over the box (linear, so bounded by its corners, the last 8-pixel group included) is within
+  // ±2²⁹: 8 pixels at a time in 32 bits, a row a step; else one at a time in 64.
+  const std::int64_t kOne = std::int64_t(1) << kSubpixelBits;
+  std::int64_t stepX[3], stepY[3], origin[3];  // origin: E at (bx0, by0)
+  const int columns = int(bx1 - bx0 + 1), rows = int(by1 - by0 + 1);
+  const int groups = (columns + 7) / 8;
+  bool narrow = true;
+  // A triangle under 16 pixels a side (watt-kd-ks: ~7 pixels each): E at (bx0, by0) is
+  // dcdx·(X_i − 256·bx0) − dcdy·(Y_i − 256·by0) + bias, the same integer as c − stepX·bx0 +
+  // stepY·by0, where |dcdx|, |dcdy| < 2¹² and |X_i − 256·bx0|, |Y_i − 256·by0| < 2¹² + 2⁸ (bx0,
+  // by0 lie in the triangle's box): |E| < 2²⁶ at the corner and, the box having ≤ 17 columns
+  // (3 groups: lastX ≤ 23) and ≤ 17 rows, < 2²⁶ + 2 · 23 · 2²⁰ < 2²⁹ over it: narrow, without the
+  // 64-bit products of c and of the bound (together ~20 % of this function's samples).
+  constexpr std::int64_t kSmall = std::int64_t(1) << 12;
+  if (maxX - minX < kSmall && maxY - minY < kSmall) {
+    const std::int64_t ox = bx0 * kOne, oy = by0 * kOne;
+    for (int i = 0; i < 3; ++i) {
+      stepX[i] = dcdx[i] * kOne;
+      stepY[i] = dcdy[i] * kOne;
+      origin[i] = dcdx[i] * (X[i] - ox) - dcdy[i] * (Y[i] - oy) + bias[i];
+    }
+  } else {
+    for (int i = 0; i < 3; ++i) {
+      const std::int64_t c = dcdx[i] * X[i] - dcdy[i] * Y[i] + bias[i];
+      stepX[i] = dcdx[i] * kOne;
+      stepY[i] = dcdy[i] * kOne;
+      origin[i] = c - stepX[i] * bx0 + stepY[i] * by0;
+    }
+    const std::int64_t lastX = std::int64_t(groups) * 8 - 1, lastY = rows - 1;
+    constexpr std::int64_t kLimit = std::int64_t(1) << 29;
+    for (int i = 0; i < 3; ++i) {
+      const std::int64_t right = origin[i] - stepX[i] * lastX, down = stepY[i] * lastY;
+      const std::int64_t lo = (origin[i] < right ? origin[i] : right) + (down < 0 ? down : 0);
+      const std::int64_t hi = (origin[i] > right ? origin[i] : right) + (down > 0 ? down : 0);
+      narrow = narrow && lo > -kLimit && hi < kLimit;
+    }
+  }
+  std::uint64_t coverage[kTileSize];
+  std::uint64_t any = 0;
+  if (narrow) {
+    std::int32_t o32[3], x32[3], y32[3];  // narrow: each fits (see coverNarrow)
+    for (int i = 0; i < 3; ++i) {
+      o32[i] = std::int32_t(origin[i]);
+      x32[i] = std::int32_t(stepX[i]);
+      y32[i] = std::int32_t(stepY[i]);
+    }
+    any = coverNarrow(o32, x32, y32, columns, rows, coverage);
+  } else {
+    for (int y = 0; y < rows; ++y) {
+      std::int64_t e[3];
+      for (int i = 0; i < 3; ++i) e[i] = origin[i] + stepY[i] * y;
+      std::uint64_t bits = 0;
+      for (int x = 0; x < columns; ++x) {
+        if ((e[0] > 0) & (e[1] > 0) & (e[2] > 0)) bits |= std::uint64_t(1) << x;
+        e[0] -= stepX[0];
+        e[1] -= stepX[1];
+        e[2] -= stepX[2];
+      }
+      coverage[y] = bits;
+      any |= bits;
+    }
+  }
+  if (any == 0) return 0;  // slivers, and boxes reaching into tiles the triangle does not
+
+  // The planes (Rasterizer::triangle), from the vertices in llvmpipe's order.
+  const WindowPoint& w0 = *tri.v[first].window;
+  const WindowPoint& w1 = *tri.v[second].window;
+  const WindowPoint& w2 = *tri.v[2].window;
+  Planes<T> p;
+  const Setup<float> geometry = planeSetup<float>(w0, w1, w2);
+  p.z = plane<float>(geometry, w0.z, w1.z, w2.z);  // depth: the float plane of the window z
+  Setup<T> s;  // the attributes: in T, from the same float positions
+  if constexpr (sizeof(T) == sizeof(float))
+    s = geometry;
+  else
+    s = planeSetup<T>(w0, w1, w2);
+  const T invW[3] = {T(w0.invW), T(w1.invW), T(w2.invW)};
+  // 1/w of every pixel is exactly 1 when the three 1/w are (ortho) and the setup is finite: the
+  // plane of 1/w is then a0 = 1 with slopes ±0, fma(±0, py, fma(±0, px, 1)) = 1, 1/1 = 1, a·1 = a.
+  const bool finite = s.dx01Ooa - s.dx01Ooa == T(0) && s.dy01Ooa - s.dy01Ooa == T(0) &&
+                      s.dx20Ooa - s.dx20Ooa == T(0) && s.dy20Ooa - s.dy20Ooa == T(0) &&
+                      s.x0Center - s.x0Center == T(0) && s.y0Center - s.y0Center == T(0);
+  const bool unitW = finite && invW[0] == T(1) && invW[1] == T(1) && invW[2] == T(1);
+  if (!unitW) p.w = plane<T>(s, invW[0], invW[1], invW[2]);
+  return shadeTriangle<T, Mode, Separate, KeepSurface>(cfg, tri, tile, first, second, front, s, p,
+                                                       unitW, coverage, rows, bx0, by0, by1);
+}
+
+// rasterBatch reads a WindowPoint as 8 lanes: x, y, z, 1/w, sx, sy, …
+static_assert(sizeof(WindowPoint) == 32 && offsetof(WindowPoint, sx) == 16 &&
+              offsetof(WindowPoint, sy) == 20);
+
+// Up to 8 triangles, drawn in their order, their set-up done side by side: one lane per
+// triangle (the 32-bit integer set-up of rasterTriangle's small triangles, and the float
+// planeSetup, depth and 1/w planes, one division for 8), then each triangle's coverage and
+// pixels. Lanes evaluate the scalar operations in the scalar order, so every value is the one
+// rasterTriangle computes. On watt-kd-ks 1024² (147,456 triangles of ~7 pixels, ~50 ns each)
+// the per-triangle set-up, not the pixels, was most of the time. A triangle that is not small
+// (16 pixels or more a side, or coordinates beyond ±2³⁰) goes to rasterTriangle in its turn.
+template <class T, int Mode, bool Separate, bool KeepSurface>
+std::size_t rasterBatch(const RasterConfig& cfg, const TriangleRef<T>* tris, int count,
+                        Tile<T>& tile) {
+  std::size_t fragments = 0;
+  if constexpr (sizeof(T) != sizeof(float)) {
+    for (int l = 0; l < count; ++l)
+      fragments += rasterTriangle<T, Mode, Separate, KeepSurface>(cfg, tris[l], tile);
+    return fragments;
+  } else {
+    // The lanes' vertices, structure of arrays: each WindowPoint is 8 values of 32 bits (x, y, z,
+    // 1/w, sx, sy, mask, padding), so vertex i of the 8 triangles is an 8 × 8 transpose of 8
+    // loads (24 shuffles) instead of 48 scalar loads and stores. Lanes past count repeat
+    // triangle 0.
+    F8 vx[3], vy[3], vz[3], vw[3];
+    I8 X[3], Y[3];
+    for (int i = 0; i < 3; ++i) {
+      F8 r[8];
+      for (int l = 0; l < 8; ++l)
+        r[l] = load8(reinterpret_cast<const float*>(tris[l < count ? l : 0].v[i].window));
+      F8 t[8], u[8];
+      for (int k = 0; k < 4; ++k) {  // unpacklo / unpackhi of rows 2k, 2k + 1
+        t[2 * k] = __builtin_shufflevector(r[2 * k], r[2 * k + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[2 * k + 1] = __builtin_shufflevector(r[2 * k], r[2 * k + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+      }
+      for (int k = 0; k < 2; ++k) {  // shuffle_ps 0x44 / 0xEE of rows 4k…4k + 3
+        u[4 * k] = __builtin_shufflevector(t[4 * k], t[4 * k + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * k + 1] = __builtin_shufflevector(t[4 * k], t[4 * k + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+        u[4 * k + 2] =
+            __builtin_shufflevector(t[4 * k + 1], t[4 * k + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * k + 3] =
+            __builtin_shufflevector(t[4 * k + 1], t[4 * k + 3], 2, 3, 10, 11, 6, 7, 14, 15);
+      }
+      // permute2f128 0x20 (x, y, z, 1/w) and 0x31 (sx, sy).
+      vx[i] = __builtin_shufflevector(u[0], u[4], 0, 1, 2, 3, 8, 9, 10, 11);
+      vy[i] = __builtin_shufflevector(u[1], u[5], 0, 1, 2, 3, 8, 9, 10, 11);
+      vz[i] = __builtin_shufflevector(u[2], u[6], 0, 1, 2, 3, 8, 9, 10, 11);
+      vw[i] = __builtin_shufflevector(u[3], u[7], 0, 1, 2, 3, 8, 9, 10, 11);
+      X[i] = I8(__builtin_shufflevector(u[0], u[4], 4, 5, 6, 7, 12, 13, 14, 15));
+      Y[i] = I8(__builtin_shufflevector(u[1], u[5], 4, 5, 6, 7, 12, 13, 14, 15));
+    }
+    // Small (rasterTriangle's kSmall: extent under 2¹² subpixels) and every coordinate within
+    // ±2³⁰, so that no 32-bit value below overflows; the extents in unsigned (exact: max ≥ min).
+    const I8 minX = X[0] < X[1] ? (X[0] < X[2] ? X[0] : X[2]) : (X[1] < X[2] ? X[1] : X[2]);
+    const I8 maxX = X[0] > X[1] ? (X[0] > X[2] ? X[0] : X[2]) : (X[1] > X[2] ? X[1] : X[2]);
+    const I8 minY = Y[0] < Y[1] ? (Y[0] < Y[2] ? Y[0] : Y[2]) : (Y[1] < Y[2] ? Y[1] : Y[2]);
+    const I8 maxY = Y[0] > Y[1] ? (Y[0] > Y[2] ? Y[0] : Y[2]) : (Y[1] > Y[2] ? Y[1] : Y[2]);
+    const U8 kSmall = U8{} + (1u << 12), kRange = U8{} + (1u << 31), kHalf = U8{} + (1u << 30);
+    const I8 small = (U8(maxX) - U8(minX) < kSmall) & (U8(maxY) - U8(minY) < kSmall) &
+                     (U8(minX) + kHalf < kRange) & (U8(maxX) + kHalf < kRange) &
+                     (U8(minY) + kHalf < kRange) & (U8(maxY) + kHalf < kRange);
+    // Where small, |differences| < 2¹² and the area < 2²⁵: exact in 32 bits (else unused; the
+    // arithmetic is unsigned so that those lanes wrap instead of overflowing).
+    const I8 area = I8((U8(X[0]) - U8(X[1])) * (U8(Y[2]) - U8(Y[0])) -
+                       (U8(X[2]) - U8(X[0])) * (U8(Y[0]) - U8(Y[1])));
+    const I8 zero{};
+    const I8 turned = area < zero;
+    {
+      const I8 x0 = turned ? X[1] : X[0], x1 = turned ? X[0] : X[1];
+      const I8 y0 = turned ? Y[1] : Y[0], y1 = turned ? Y[0] : Y[1];
+      X[0] = x0;
+      X[1] = x1;
+      Y[0] = y0;
+      Y[1] = y1;
+    }
+    const bool bottomEdgeRule = cfg.yDown;
+    I8 dcdx[3], dcdy[3], origin[3];
+    const I8 adj = I8{} + (bottomEdgeRule ? 1 : 0);
+    I8 bx0 = minX >> kSubpixelBits, bx1 = (maxX - 1) >> kSubpixelBits;
+    I8 by0 = (minY + adj) >> kSubpixelBits, by1 = (maxY - 1 + adj) >> kSubpixelBits;
+    I8 draw = small & (area != zero) & (bx1 >= bx0) & (by1 >= by0);
+    const I8 tx0 = I8{} + tile.x0, ty0 = I8{} + tile.y0;
+    const I8 tx1 = I8{} + (tile.x1 - 1), ty1 = I8{} + (tile.y1 - 1);
+    bx0 = bx0 < tx0 ? tx0 : bx0;
+    by0 = by0 < ty0 ? ty0 : by0;
+    bx1 = bx1 > tx1 ? tx1 : bx1;
+    by1 = by1 > ty1 ? ty1 : by1;
+    draw = draw & (bx1 >= bx0) & (by1 >= by0);
+    const I8 ox = bx0 << kSubpixelBits, oy = by0 << kSubpixelBits;
+    for (int i = 0; i < 3; ++i) {
+      const int j = i == 2 ? 0 : i + 1;
+      dcdx[i] = Y[i] - Y[j];
+      dcdy[i] = X[i] - X[j];
+      const I8 tie = bottomEdgeRule ? dcdy[i] < zero : dcdy[i] > zero;
+      const I8 bias = ((dcdx[i] < zero) | ((dcdx[i] == zero) & tie)) & 1;
+      origin[i] =
+          I8(U8(dcdx[i]) * (U8(X[i]) - U8(ox)) - U8(dcdy[i]) * (U8(Y[i]) - U8(oy)) + U8(bias));
+    }
+
+    // planeSetup, the depth plane and the 1/w plane, lane by lane, v0 ↔ v1 where turned.
+    const F8 x0 = turned ? vx[1] : vx[0], x1 = turned ? vx[0] : vx[1], x2 = vx[2];
+    const F8 y0 = turned ? vy[1] : vy[0], y1 = turned ? vy[0] : vy[1], y2 = vy[2];
+    const F8 z0 = turned ? vz[1] : vz[0], z1 = turned ? vz[0] : vz[1], z2 = vz[2];
+    const F8 i0 = turned ? vw[1] : vw[0], i1 = turned ? vw[0] : vw[1], i2 = vw[2];
+    const F8 half = splat(0.5f);
+    const F8 x0Center = x0 - half, y0Center = y0 - half;
+    const F8 dx01 = x0 - x1, dy01 = y0 - y1;
+    const F8 dx20 = x2 - x0, dy20 = y2 - y0;
+    const F8 e = dx01 * dy20;
+    const F8 f = dy01 * dx20;
+    const F8 ooa = splat(1.0f) / (e - f);
+    const F8 dx01Ooa = dx01 * ooa, dy01Ooa = dy01 * ooa;
+    const F8 dx20Ooa = dx20 * ooa, dy20Ooa = dy20 * ooa;
+    auto planeOf = [&](const F8& a0, const F8& a1, const F8& a2, F8& a, F8& dadx, F8& dady)
+                       LL_INLINE_LAMBDA {
+                         const F8 da01 = a0 - a1;
+                         const F8 da20 = a2 - a0;
+                         dadx = da01 * dy20Ooa - da20 * dy01Ooa;
+                         dady = da20 * dx01Ooa - da01 * dx20Ooa;
+                         a = a0 - (dadx * x0Center + dady * y0Center);
+                       };
+    alignas(32) float zp[3][8], wp[3][8], setup[6][8];
+    {
+      F8 a, dadx, dady;
+      planeOf(z0, z1, z2, a, dadx, dady);
+      store8(zp[0], a);
+      store8(zp[1], dadx);
+      store8(zp[2], dady);
+      planeOf(i0, i1, i2, a, dadx, dady);
+      store8(wp[0], a);
+      store8(wp[1], dadx);
+      store8(wp[2], dady);
+    }
+    const F8 fzero{};
+    const I8 finite = (dx01Ooa - dx01Ooa == fzero) & (dy01Ooa - dy01Ooa == fzero) &
+                      (dx20Ooa - dx20Ooa == fzero) & (dy20Ooa - dy20Ooa == fzero) &
+                      (x0Center - x0Center == fzero) & (y0Center - y0Center == fzero);
+    const F8 one = splat(1.0f);
+    const unsigned unitW = movemask8(finite & (i0 == one) & (i1 == one) & (i2 == one));
+    store8(setup[0], x0Center);
+    store8(setup[1], y0Center);
+    store8(setup[2], dx01Ooa);
+    store8(setup[3], dy01Ooa);
+    store8(setup[4], dx20Ooa);
+    store8(setup[5], dy20Ooa);
+
+    alignas(32) std::int32_t o[3][8], stepX[3][8], stepY[3][8], box[4][8];
+    for (int i = 0; i < 3; ++i) {
+      __builtin_memcpy(o[i], &origin[i], sizeof origin[i]);
+      const I8 x = dcdx[i] << kSubpixelBits, y = dcdy[i] << kSubpixelBits;
+      __builtin_memcpy(stepX[i], &x, sizeof x);
+      __builtin_memcpy(stepY[i], &y, sizeof y);
+    }
+    __builtin_memcpy(box[0], &bx0, sizeof bx0);
+    __builtin_memcpy(box[1], &by0, sizeof by0);
+    __builtin_memcpy(box[2], &bx1, sizeof bx1);
+    __builtin_memcpy(box[3], &by1, sizeof by1);
+    const unsigned smallLanes = movemask8(small), drawLanes = movemask8(draw);
+    const unsigned turnedLanes = movemask8(turned);
+
+    for (int l = 0; l < count; ++l) {
+      const TriangleRef<T>& tri = tris[l];
+      if (!(smallLanes >> l & 1)) {
+        fragments += rasterTriangle<T, Mode, Separate, KeepSurface>(cfg, tri, tile);
+        continue;
+      }
+      const bool isTurned = turnedLanes >> l & 1;
+      const bool front = cfg.yDown != isTurned;
+      if ((cfg.cull == CullMode::Back && !front) || (cfg.cull == CullMode::Front && front))
+        continue;
+      if (!(drawLanes >> l & 1)) continue;
+      const std::int32_t lo[3] = {o[0][l], o[1][l], o[2][l]};
+      const std::int32_t lx[3] = {stepX[0][l], stepX[1][l], stepX[2][l]};
+      const std::int32_t ly[3] = {stepY[0][l], stepY[1][l], stepY[2][l]};
+      const int columns = box[2][l] - box[0][l] + 1, rows = box[3][l] - box[1][l] + 1;
+      std::uint64_t coverage[kTileSize];
+      if (coverNarrow(lo, lx, ly, columns, rows, coverage) == 0) continue;
+      Planes<T> p;
+      p.z = {zp[0][l], zp[1][l], zp[2][l]};
+      p.w = {wp[0][l], wp[1][l], wp[2][l]};
+      const Setup<T> su{setup[0][l], setup[1][l], setup[2][l],
+                        setup[3][l], setup[4][l], setup[5][l]};
+      fragments += shadeTriangle<T, Mode, Separate, KeepSurface>(
+          cfg, tri, tile, isTurned ? 1 : 0, isTurned ? 0 : 1, front, su, p, unitW >> l & 1,
+          coverage, rows, box[0][l], box[1][l], box[3][l]);
+    }
+    return fragments;
+  }
+}
+
 template <class T, int Mode, bool Separate>
 RasterFn<T> pickSurface(bool keepSurface) {
-  return keepSurface ? &rasterTriangle<T, Mode, Separate, true>
-                     : &rasterTriangle<T, Mode, Separate, false>;
+  return keepSurface ? &rasterBatch<T, Mode, Separate, true>
+                     : &rasterBatch<T, Mode, Separate, false>;
 }
 
 // The frame's rasterizer (RasterConfig: flat / smooth / neither, separate, keepSurface).

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <barrier>
 #include <cstring>
 #include <thread>
 #include <type_traits>
@@ -143,32 +144,38 @@ void onThreads(int threads, F&& f) {
   for (std::thread& t : pool) t.join();
 }
 
-// Runs f(thread, item) for every item in [0, n) on up to `threads` threads. Each thread starts on
-// its own contiguous share (the vertices a thread transforms are then mostly the ones it bins,
-// in its own cache), and a thread whose share is done takes the others' remaining items one at
-// a time, so a thread the system delays does not hold the frame back. Which thread draws an item
-// never changes the result (every item writes its own outputs).
-template <class F>
-void forEachItem(int threads, std::size_t n, F&& f) {
-  if (n == 0) return;
-  const int t = int(std::min<std::size_t>(std::size_t(std::max(threads, 1)), n));
+// The items [0, n) of one stage, shared by `threads` threads. Each thread starts on its own
+// contiguous share (the vertices a thread transforms are then mostly the ones it bins, in its
+// own cache), and a thread whose share is done takes the others' remaining items one at a time,
+// so a thread the system delays does not hold the frame back. Which thread draws an item never
+// changes the result (every item writes its own outputs).
+class ItemQueue {
+ public:
+  ItemQueue(int threads, std::size_t n) : shares_(std::size_t(std::max(threads, 1))) {
+    const std::size_t t = shares_.size();
+    for (std::size_t k = 0; k < t; ++k) {
+      shares_[k].next = n * k / t;
+      shares_[k].end = n * (k + 1) / t;
+    }
+  }
+  // f(thread, item) for every item this thread gets.
+  template <class F>
+  void run(int thread, F&& f) {
+    const std::size_t t = shares_.size();
+    for (std::size_t j = 0; j < t; ++j) {
+      Share& share = shares_[(std::size_t(thread) + j) % t];
+      for (std::size_t i; (i = share.next.fetch_add(1, std::memory_order_relaxed)) < share.end;)
+        f(thread, i);
+    }
+  }
+
+ private:
   struct alignas(64) Share {
     std::atomic<std::size_t> next{0};
     std::size_t end = 0;
   };
-  std::vector<Share> shares(static_cast<std::size_t>(t));
-  for (int k = 0; k < t; ++k) {
-    shares[std::size_t(k)].next = n * std::size_t(k) / std::size_t(t);
-    shares[std::size_t(k)].end = n * std::size_t(k + 1) / std::size_t(t);
-  }
-  onThreads(t, [&](int thread) {
-    for (int j = 0; j < t; ++j) {
-      Share& share = shares[std::size_t((thread + j) % t)];
-      for (std::size_t i; (i = share.next.fetch_add(1, std::memory_order_relaxed)) < share.end;)
-        f(thread, i);
-    }
-  });
-}
+  std::vector<Share> shares_;
+};
 
 // Resizes a buffer that every pixel will be written into (no clearing needed), or frees it.
 template <class V>
@@ -201,18 +208,27 @@ class FastRenderer {
     const std::size_t vertexItems = s.vertexWork.size();
     const std::size_t chunks = s.chunkCount;
     const std::size_t tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
-    // 1. Vertices.
-    forEachItem(threads_, vertexItems, [&](int thread, std::size_t i) {
-      vertices(s.vertexWork[i], s.threads[std::size_t(thread)]->eye);
-    });
-    // 2. Triangles into tiles.
-    forEachItem(threads_, chunks, [&](int thread, std::size_t i) {
-      bin(s.chunks[i], *s.threads[std::size_t(thread)]);
-    });
-    // 3. Tiles.
-    std::vector<std::size_t> fragments(std::size_t(threads_), 0);
-    forEachItem(threads_, tiles, [&](int thread, std::size_t i) {
-      fragments[std::size_t(thread)] += drawTile(i, *s.threads[std::size_t(thread)]);
+    // The three stages on the same threads, a barrier between them: starting and joining a
+    // thread costs ~66 µs here (2-vCPU VM, measured), paid once a frame instead of once a stage.
+    // No more threads than the largest stage has items (a tiny frame stays on one thread).
+    const int workers = int(std::min<std::size_t>(
+        std::size_t(threads_), std::max({vertexItems, chunks, tiles, std::size_t(1)})));
+    ItemQueue vertexQueue(workers, vertexItems), chunkQueue(workers, chunks),
+        tileQueue(workers, tiles);
+    std::vector<std::size_t> fragments(std::size_t(workers), 0);
+    std::barrier stageDone(workers);
+    onThreads(workers, [&](int thread) {
+      ThreadSpace<T>& space = *s.threads[std::size_t(thread)];
+      // 1. Vertices.
+      vertexQueue.run(thread, [&](int, std::size_t i) { vertices(s.vertexWork[i], space.eye); });
+      stageDone.arrive_and_wait();
+      // 2. Triangles into tiles.
+      chunkQueue.run(thread, [&](int, std::size_t i) { bin(s.chunks[i], space); });
+      stageDone.arrive_and_wait();
+      // 3. Tiles.
+      tileQueue.run(thread, [&](int, std::size_t i) {
+        fragments[std::size_t(thread)] += drawTile(i, space);
+      });
     });
     out_.fragments = 0;
     for (std::size_t f : fragments) out_.fragments += f;
@@ -468,11 +484,28 @@ class FastRenderer {
     auto trianglesOf = [&](std::size_t object) {
       return s.objects[object].mesh ? s.objects[object].mesh->indices.size() / 3 : 0;
     };
+    // Each tile's count (at offsets[tile + 1]) as the triangles are binned: the counting sort's
+    // first pass, without a second walk over `binned`. Most triangles of a fine mesh touch one
+    // tile (watt-kd-ks 1024²: ~7 pixels each), so that case skips the loops over the box.
+    const std::size_t tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
+    chunk.offsets.assign(tiles + 1, 0);
+    std::uint32_t* count = chunk.offsets.data() + 1;
+    auto add = [&](const typename ThreadSpace<T>::Binned& b) {
+      binned.push_back(b);
+      if (b.tx0 == b.tx1 && b.ty0 == b.ty1) {
+        ++count[std::size_t(b.ty0 * tilesX_ + b.tx0)];
+        return;
+      }
+      for (int ty = b.ty0; ty <= b.ty1; ++ty)
+        for (int tx = b.tx0; tx <= b.tx1; ++tx) ++count[std::size_t(ty * tilesX_ + tx)];
+    };
     std::size_t o = chunk.firstObject, t = chunk.firstTriangle;
+    std::size_t objectTriangles = trianglesOf(o);
     for (std::size_t done = 0; done < chunk.triangles; ++done, ++t) {
-      while (t >= trianglesOf(o)) {  // the chunk goes on in the next object with triangles
+      while (t >= objectTriangles) {  // the chunk goes on in the next object with triangles
         ++o;
         t = 0;
+        objectTriangles = trianglesOf(o);
       }
       const ObjectData<T>& d = s.objects[o];
       const std::uint32_t* index = d.mesh->indices.data() + 3 * t;
@@ -486,7 +519,7 @@ class FastRenderer {
           x.entry = {std::uint32_t(t),
                      std::uint32_t(o),
                      {std::uint32_t(g0), std::uint32_t(g1), std::uint32_t(g2)}};
-          binned.push_back(x);
+          add(x);
         }
         continue;
       }
@@ -522,22 +555,24 @@ class FastRenderer {
         if (!tilesOf(ct.window[0], ct.window[1], ct.window[2], x)) continue;
         x.entry = {kClippedBit | std::uint32_t(chunk.clipped.size()), std::uint32_t(o), {0, 0, 0}};
         chunk.clipped.push_back(ct);
-        binned.push_back(x);
+        add(x);
       }
     }
     // Counting sort by tile, stable: each tile's entries stay in submission order.
-    const std::size_t tiles = std::size_t(tilesX_) * std::size_t(tilesY_);
-    chunk.offsets.assign(tiles + 1, 0);
-    for (const auto& b : binned)
-      for (int ty = b.ty0; ty <= b.ty1; ++ty)
-        for (int tx = b.tx0; tx <= b.tx1; ++tx) ++chunk.offsets[std::size_t(ty * tilesX_ + tx) + 1];
     for (std::size_t i = 0; i < tiles; ++i) chunk.offsets[i + 1] += chunk.offsets[i];
     chunk.entries.resize(chunk.offsets[tiles]);
     space.fill.assign(chunk.offsets.begin(), chunk.offsets.end() - 1);
-    for (const auto& b : binned)
+    std::uint32_t* fill = space.fill.data();
+    BinEntry* entries = chunk.entries.data();
+    for (const auto& b : binned) {
+      if (b.tx0 == b.tx1 && b.ty0 == b.ty1) {
+        entries[fill[std::size_t(b.ty0 * tilesX_ + b.tx0)]++] = b.entry;
+        continue;
+      }
       for (int ty = b.ty0; ty <= b.ty1; ++ty)
         for (int tx = b.tx0; tx <= b.tx1; ++tx)
-          chunk.entries[space.fill[std::size_t(ty * tilesX_ + tx)]++] = b.entry;
+          entries[fill[std::size_t(ty * tilesX_ + tx)]++] = b.entry;
+    }
   }
 
   fast::VertexRef<T> meshVertex(std::size_t g) const {
@@ -576,13 +611,19 @@ class FastRenderer {
     clearTile(tile);
 
     std::size_t fragments = 0;
+    // Triangles go to the rasterizer kRasterBatch at a time, in submission order (their set-up
+    // is done side by side).
+    fast::TriangleRef<T> batch[fast::kRasterBatch];
+    int batched = 0;
     for (std::size_t c = 0; c < s.chunkCount; ++c) {
       const Chunk<T>& chunk = s.chunks[c];
       const std::uint32_t begin = chunk.offsets[tileIndex], end = chunk.offsets[tileIndex + 1];
       for (std::uint32_t e = begin; e < end; ++e) {
         const BinEntry& entry = chunk.entries[e];
-        if (e + 1 < end) {  // the next triangle's vertices, while this one is drawn
-          const BinEntry& next = chunk.entries[e + 1];
+        // The vertices of the triangle a batch later, while this batch is drawn: prefetched
+        // only one entry ahead, they were still in flight when the batch's set-up read them.
+        if (e + fast::kRasterBatch < end) {
+          const BinEntry& next = chunk.entries[e + fast::kRasterBatch];
           for (int i = 0; i < 3; ++i) {
             __builtin_prefetch(&s.window[next.vertex[i]]);
             if (colourStride_ > 0)
@@ -590,7 +631,7 @@ class FastRenderer {
                                  std::size_t(next.vertex[i]) * std::size_t(colourStride_));
           }
         }
-        fast::TriangleRef<T> tri;
+        fast::TriangleRef<T>& tri = batch[batched];
         if (entry.index & kClippedBit) {
           const ClippedTriangle<T>& ct = chunk.clipped[entry.index & ~kClippedBit];
           for (int i = 0; i < 3; ++i)
@@ -603,9 +644,13 @@ class FastRenderer {
           tri.meshTriangle = std::int32_t(entry.index);
         }
         tri.object = std::int32_t(entry.object);
-        fragments += raster_(config_, tri, tile);
+        if (++batched == fast::kRasterBatch) {
+          fragments += raster_(config_, batch, batched, tile);
+          batched = 0;
+        }
       }
     }
+    if (batched > 0) fragments += raster_(config_, batch, batched, tile);
     if (phong_ && fragments > 0) lightPixels(tile, space.eye);
 
     fast::TileOutput<T> o;
