@@ -40,10 +40,10 @@ glClear GL_INVALID_VALUE 1
 glDrawElements GL_INVALID_VALUE 2
 CALLS
 
-# glFinish: the driver's own at the end of the draw, then the read-back's (one for a float
-# buffer, two for an 8-bit one: floats and bytes). An error pending after any of them is
+# glFinish: the driver's own at the end of the draw, then the read-back's (render reads an
+# 8-bit buffer's bytes only, a float buffer's floats only). An error pending after either is
 # lightlab's to report.
-for k in 1 2 3; do
+for k in 1 2; do
   expect 1 with_fault "gl=glFinish,call=$k" "$LIGHTLAB" render "$lit" -o out.png
   expect_err 'glFinish.*GL_INVALID_ENUM' "glFinish (call $k)"
   expect_all_read "glFinish (call $k)"
