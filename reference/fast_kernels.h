@@ -149,12 +149,34 @@ struct TileOutput {
 template <class T>
 using WriteTileFn = void (*)(const Tile<T>& tile, const TileOutput<T>& out);
 
+// bin's decisions (fast_render.cpp tilesOf) for up to 8 consecutive triangles of one object,
+// side by side, one lane each: index[3·l + k] (vertex k of triangle l, of the object's index
+// buffer) plus vertexBase is the triangle's global vertex. A lane is `simple` when none of its
+// vertices lies outside a clip plane and its box is under 2^15 subpixels (128 pixels) a side,
+// so that the fixed-point area fits 32 bits; bin does the others (clipping, huge triangles) the
+// scalar way, in their turn. Of the simple lanes, `keep` are the drawn ones (non-zero area, not
+// culled, a box inside the framebuffer), with their tile range and global vertices.
+struct BinParams {
+  bool yDown = true;
+  CullMode cull = CullMode::None;
+  int width = 0, height = 0;
+};
+struct BinLanes {
+  alignas(32) std::uint32_t vertex[3][8];
+  alignas(32) std::int32_t tx0[8], ty0[8], tx1[8], ty1[8];
+  unsigned simple = 0, keep = 0;
+};
+using BinFn = void (*)(const BinParams& params, const WindowPoint* window,
+                       const std::uint32_t* index, std::uint32_t vertexBase, int count,
+                       BinLanes& out);
+
 template <class T>
 struct Kernels {
   TransformFn<T> transform = nullptr;
   RasterFn<T> (*rasterFor)(const RasterConfig& config) = nullptr;  // the frame's rasterizer
   WriteTileFn<T> writeTile = nullptr;
   LightFn light = nullptr;  // float only (T = float), else null
+  BinFn bin = nullptr;
   bool vectorized = false;  // the AVX2 + FMA build
 };
 

@@ -1099,6 +1099,71 @@ void writeTile(const Tile<T>& tile, const TileOutput<T>& out) {
   }
 }
 
+// bin's per-triangle tests (fast_render.cpp tilesOf, ~200 instructions a triangle one at a
+// time: a third of bin) for 8 triangles, one lane each. The vertices' sx, sy and clip mask are
+// the upper 16 bytes of each WindowPoint: 8 of them, two to a 256-bit row, are a 4 × 4
+// transpose in each half (8 shuffles a vertex). Where `simple` the values equal tilesOf's 64-bit
+// ones: every coordinate within ±2^30 (no difference overflows), each extent under 2^15, so
+// each product of the area is under 2^30 in magnitude and their difference fits 32 bits.
+void binBatch(const BinParams& params, const WindowPoint* window, const std::uint32_t* index,
+              std::uint32_t vertexBase, int count, BinLanes& out) {
+  using I4 = std::int32_t __attribute__((vector_size(16)));
+  I8 X[3], Y[3], mask{};
+  for (int i = 0; i < 3; ++i) {
+    for (int l = 0; l < 8; ++l)  // lanes past count repeat triangle 0
+      out.vertex[i][l] = vertexBase + index[3 * (l < count ? l : 0) + i];
+    I4 q[8];
+    for (int l = 0; l < 8; ++l) __builtin_memcpy(&q[l], &window[out.vertex[i][l]].sx, sizeof q[l]);
+    I8 p[4], t[4];
+    for (int k = 0; k < 4; ++k)  // triangle k low, k + 4 high
+      p[k] = __builtin_shufflevector(q[k], q[k + 4], 0, 1, 2, 3, 4, 5, 6, 7);
+    for (int k = 0; k < 2; ++k) {  // unpacklo / unpackhi (32 bits) of rows 2k, 2k + 1
+      t[2 * k] = __builtin_shufflevector(p[2 * k], p[2 * k + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+      t[2 * k + 1] = __builtin_shufflevector(p[2 * k], p[2 * k + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    // unpacklo / unpackhi (64 bits): sx, sy, mask of the 8 triangles.
+    X[i] = __builtin_shufflevector(t[0], t[2], 0, 1, 8, 9, 4, 5, 12, 13);
+    Y[i] = __builtin_shufflevector(t[0], t[2], 2, 3, 10, 11, 6, 7, 14, 15);
+    mask |= __builtin_shufflevector(t[1], t[3], 0, 1, 8, 9, 4, 5, 12, 13);
+  }
+  const I8 minX = X[0] < X[1] ? (X[0] < X[2] ? X[0] : X[2]) : (X[1] < X[2] ? X[1] : X[2]);
+  const I8 maxX = X[0] > X[1] ? (X[0] > X[2] ? X[0] : X[2]) : (X[1] > X[2] ? X[1] : X[2]);
+  const I8 minY = Y[0] < Y[1] ? (Y[0] < Y[2] ? Y[0] : Y[2]) : (Y[1] < Y[2] ? Y[1] : Y[2]);
+  const I8 maxY = Y[0] > Y[1] ? (Y[0] > Y[2] ? Y[0] : Y[2]) : (Y[1] > Y[2] ? Y[1] : Y[2]);
+  const U8 kExtent = U8{} + (1u << 15), kRange = U8{} + (1u << 31), kHalf = U8{} + (1u << 30);
+  const I8 zero{};
+  const I8 simple = (mask == zero) & (U8(maxX) - U8(minX) < kExtent) &
+                    (U8(maxY) - U8(minY) < kExtent) & (U8(minX) + kHalf < kRange) &
+                    (U8(maxX) + kHalf < kRange) & (U8(minY) + kHalf < kRange) &
+                    (U8(maxY) + kHalf < kRange);
+  // Unsigned, so that the lanes that are not simple wrap instead of overflowing (unused).
+  const I8 area = I8((U8(X[0]) - U8(X[1])) * (U8(Y[2]) - U8(Y[0])) -
+                     (U8(X[2]) - U8(X[0])) * (U8(Y[0]) - U8(Y[1])));
+  const I8 front = params.yDown ? area > zero : area <= zero;  // (area > 0) == yDown
+  I8 keep = simple & (area != zero);
+  if (params.cull == CullMode::Back) keep &= front;
+  if (params.cull == CullMode::Front) keep &= ~front;
+  const I8 adj = I8{} + (params.yDown ? 1 : 0);
+  I8 x0 = minX >> kSubpixelBits, x1 = (maxX - 1) >> kSubpixelBits;
+  I8 y0 = (minY + adj) >> kSubpixelBits, y1 = (maxY - 1 + adj) >> kSubpixelBits;
+  x0 = x0 < zero ? zero : x0;
+  y0 = y0 < zero ? zero : y0;
+  const I8 right = I8{} + (params.width - 1), bottom = I8{} + (params.height - 1);
+  x1 = x1 > right ? right : x1;
+  y1 = y1 > bottom ? bottom : y1;
+  keep &= (x1 >= x0) & (y1 >= y0);
+  // Kept lanes have 0 <= x0 <= x1, 0 <= y0 <= y1: the division by the tile size is a shift.
+  static_assert(kTileSize == 64);
+  const I8 tx0 = x0 >> 6, tx1 = x1 >> 6, ty0 = y0 >> 6, ty1 = y1 >> 6;
+  __builtin_memcpy(out.tx0, &tx0, sizeof tx0);
+  __builtin_memcpy(out.tx1, &tx1, sizeof tx1);
+  __builtin_memcpy(out.ty0, &ty0, sizeof ty0);
+  __builtin_memcpy(out.ty1, &ty1, sizeof ty1);
+  const unsigned lanes = (1u << count) - 1;
+  out.simple = movemask8(simple) & lanes;
+  out.keep = movemask8(keep) & lanes;
+}
+
 }  // namespace
 
 template <class T>
@@ -1110,6 +1175,7 @@ Kernels<T> kernels() {
     k.transform = &transformFloat;
     k.light = &lightBlock;
   }
+  k.bin = &binBatch;
 #if LIGHTLAB_FAST_AVX2
   k.vectorized = true;
 #endif

@@ -499,14 +499,8 @@ class FastRenderer {
       for (int ty = b.ty0; ty <= b.ty1; ++ty)
         for (int tx = b.tx0; tx <= b.tx1; ++tx) ++count[std::size_t(ty * tilesX_ + tx)];
     };
-    std::size_t o = chunk.firstObject, t = chunk.firstTriangle;
-    std::size_t objectTriangles = trianglesOf(o);
-    for (std::size_t done = 0; done < chunk.triangles; ++done, ++t) {
-      while (t >= objectTriangles) {  // the chunk goes on in the next object with triangles
-        ++o;
-        t = 0;
-        objectTriangles = trianglesOf(o);
-      }
+    // One triangle the scalar way: tilesOf, or clipping.
+    auto triangle = [&](std::size_t o, std::size_t t) {
       const ObjectData<T>& d = s.objects[o];
       const std::uint32_t* index = d.mesh->indices.data() + 3 * t;
       const std::size_t g0 = d.vertexBase + index[0], g1 = d.vertexBase + index[1],
@@ -521,9 +515,9 @@ class FastRenderer {
                      {std::uint32_t(g0), std::uint32_t(g1), std::uint32_t(g2)}};
           add(x);
         }
-        continue;
+        return;
       }
-      if ((a.mask & b.mask & c.mask) != 0) continue;  // outside one plane entirely
+      if ((a.mask & b.mask & c.mask) != 0) return;  // outside one plane entirely
       using Vertex = PolygonVertex<ClipAttributes<T>>;
       auto vertex = [&](std::size_t gi, std::uint32_t mi, const WindowPoint& w) {
         Vertex v;
@@ -557,6 +551,45 @@ class FastRenderer {
         chunk.clipped.push_back(ct);
         add(x);
       }
+    };
+    // The triangles 8 at a time within an object (kernels_.bin: the tests side by side), the
+    // lanes it leaves (clipping, huge triangles) the scalar way, all in submission order.
+    fast::BinParams params;
+    params.yDown = options_.yDown;
+    params.cull = options_.cull;
+    params.width = out_.width;
+    params.height = out_.height;
+    fast::BinLanes lanes;
+    std::size_t o = chunk.firstObject, t = chunk.firstTriangle;
+    std::size_t objectTriangles = trianglesOf(o);
+    for (std::size_t done = 0; done < chunk.triangles;) {
+      while (t >= objectTriangles) {  // the chunk goes on in the next object with triangles
+        ++o;
+        t = 0;
+        objectTriangles = trianglesOf(o);
+      }
+      const int n = int(std::min<std::size_t>({8, chunk.triangles - done, objectTriangles - t}));
+      const ObjectData<T>& d = s.objects[o];
+      kernels_.bin(params, s.window.data(), d.mesh->indices.data() + 3 * t,
+                   std::uint32_t(d.vertexBase), n, lanes);
+      for (int l = 0; l < n; ++l) {
+        if (!(lanes.simple >> l & 1)) {
+          triangle(o, t + std::size_t(l));
+          continue;
+        }
+        if (!(lanes.keep >> l & 1)) continue;
+        typename ThreadSpace<T>::Binned x;
+        x.entry = {std::uint32_t(t) + std::uint32_t(l),
+                   std::uint32_t(o),
+                   {lanes.vertex[0][l], lanes.vertex[1][l], lanes.vertex[2][l]}};
+        x.tx0 = lanes.tx0[l];
+        x.ty0 = lanes.ty0[l];
+        x.tx1 = lanes.tx1[l];
+        x.ty1 = lanes.ty1[l];
+        add(x);
+      }
+      done += std::size_t(n);
+      t += std::size_t(n);
     }
     // Counting sort by tile, stable: each tile's entries stay in submission order.
     for (std::size_t i = 0; i < tiles; ++i) chunk.offsets[i + 1] += chunk.offsets[i];
