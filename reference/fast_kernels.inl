@@ -1109,9 +1109,29 @@ void binBatch(const BinParams& params, const WindowPoint* window, const std::uin
               std::uint32_t vertexBase, int count, BinLanes& out) {
   using I4 = std::int32_t __attribute__((vector_size(16)));
   I8 X[3], Y[3], mask{};
+  if (count == 8) {  // the 24 indices as 3 loads, vertex i of each triangle every third one
+    U8 r[3];
+    __builtin_memcpy(r, index, sizeof r);
+    const U8 base = U8{} + vertexBase;
+    const U8 v0 =
+        __builtin_shufflevector(__builtin_shufflevector(r[0], r[1], 0, 3, 6, 9, 12, 15, 0, 0), r[2],
+                                0, 1, 2, 3, 4, 5, 10, 13);
+    const U8 v1 =
+        __builtin_shufflevector(__builtin_shufflevector(r[0], r[1], 1, 4, 7, 10, 13, 0, 0, 0), r[2],
+                                0, 1, 2, 3, 4, 8, 11, 14);
+    const U8 v2 =
+        __builtin_shufflevector(__builtin_shufflevector(r[0], r[1], 2, 5, 8, 11, 14, 0, 0, 0), r[2],
+                                0, 1, 2, 3, 4, 9, 12, 15);
+    const U8 g0 = base + v0, g1 = base + v1, g2 = base + v2;
+    __builtin_memcpy(out.vertex[0], &g0, sizeof g0);
+    __builtin_memcpy(out.vertex[1], &g1, sizeof g1);
+    __builtin_memcpy(out.vertex[2], &g2, sizeof g2);
+  } else {
+    for (int i = 0; i < 3; ++i)
+      for (int l = 0; l < 8; ++l)  // lanes past count repeat triangle 0
+        out.vertex[i][l] = vertexBase + index[3 * (l < count ? l : 0) + i];
+  }
   for (int i = 0; i < 3; ++i) {
-    for (int l = 0; l < 8; ++l)  // lanes past count repeat triangle 0
-      out.vertex[i][l] = vertexBase + index[3 * (l < count ? l : 0) + i];
     I4 q[8];
     for (int l = 0; l < 8; ++l) __builtin_memcpy(&q[l], &window[out.vertex[i][l]].sx, sizeof q[l]);
     I8 p[4], t[4];
