@@ -158,14 +158,14 @@ class ItemQueue {
       shares_[k].end = n * (k + 1) / t;
     }
   }
-  // f(thread, item) for every item this thread gets.
+  // f(item) for every item this thread gets.
   template <class F>
   void run(int thread, F&& f) {
     const std::size_t t = shares_.size();
     for (std::size_t j = 0; j < t; ++j) {
       Share& share = shares_[(std::size_t(thread) + j) % t];
       for (std::size_t i; (i = share.next.fetch_add(1, std::memory_order_relaxed)) < share.end;)
-        f(thread, i);
+        f(i);
     }
   }
 
@@ -220,15 +220,14 @@ class FastRenderer {
     onThreads(workers, [&](int thread) {
       ThreadSpace<T>& space = *s.threads[std::size_t(thread)];
       // 1. Vertices.
-      vertexQueue.run(thread, [&](int, std::size_t i) { vertices(s.vertexWork[i], space.eye); });
+      vertexQueue.run(thread, [&](std::size_t i) { vertices(s.vertexWork[i], space.eye); });
       stageDone.arrive_and_wait();
       // 2. Triangles into tiles.
-      chunkQueue.run(thread, [&](int, std::size_t i) { bin(s.chunks[i], space); });
+      chunkQueue.run(thread, [&](std::size_t i) { bin(s.chunks[i], space); });
       stageDone.arrive_and_wait();
       // 3. Tiles.
-      tileQueue.run(thread, [&](int, std::size_t i) {
-        fragments[std::size_t(thread)] += drawTile(i, space);
-      });
+      tileQueue.run(thread,
+                    [&](std::size_t i) { fragments[std::size_t(thread)] += drawTile(i, space); });
     });
     out_.fragments = 0;
     for (std::size_t f : fragments) out_.fragments += f;
