@@ -86,12 +86,11 @@ class Backend {
   virtual bool makeCurrent() const = 0;
 
  protected:
-  // Deletes the buffer objects the Driver filled in this context (DriverState::meshBuffers).
-  // Each backend's destructor calls it with its context current, before the context goes: a
-  // window's context outlives the Backend of each frame, which leaked one set of buffers a
-  // frame (lightlab window watt-kd-ks --drag: ~98 KB a frame, +20 MB RSS over 190 frames),
-  // and Mesa 22.3's EGL driver kept buffers a destroyed context still had bound (LSan: 4
-  // objects, 101,808 bytes in swrast_dri.so, GlEgl.LevelsEqualOSMesa).
+  // Deletes the buffer objects the Driver filled in this context (DriverState::meshBuffers),
+  // making the context current first when there are any. The OSMesa and EGL backends' own
+  // destructors call it, before their context goes. (The window's per-frame Backend draws
+  // from client arrays instead, scene_context.cpp: its context outlives every frame, and
+  // buffers filled each frame leaked ~98 KB a frame on watt-kd-ks.)
   void releaseDriverObjects();
 
  private:

@@ -701,7 +701,8 @@ void DriverSession::drawMesh(const scene::Mesh& mesh) {
 }
 
 void Backend::releaseDriverObjects() {
-  if (!driverState_ || driverState_->meshBuffers.empty()) return;
+  // Only a context that holds buffers is made current (the others are left as they are).
+  if (!driverState_ || driverState_->meshBuffers.empty() || !makeCurrent()) return;
   const Api& gl = api();
   std::vector<GLuint> ids;
   for (const MeshBuffers& b : driverState_->meshBuffers)

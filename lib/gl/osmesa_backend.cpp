@@ -27,7 +27,7 @@ class OSMesaBackend final : public Backend {
         bytes_(options.format == PixelFormat::RGBA8 ? pixelCount() * 4 : 0) {}
 
   ~OSMesaBackend() override {
-    if (makeCurrent()) releaseDriverObjects();
+    releaseDriverObjects();
     if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(context_);
   }

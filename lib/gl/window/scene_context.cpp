@@ -29,13 +29,6 @@ class FrameBackend final : public Backend {
   FrameBackend(const SceneContext& context, int width, int height, PixelFormat format,
                FrameTarget target)
       : context_(context), width_(width), height_(height), format_(format), target_(target) {}
-  // The window's context outlives the frame: any buffer object of the frame goes with it
-  // (render() draws from client arrays, so there is none today).
-  ~FrameBackend() override {
-    if (makeCurrent()) releaseDriverObjects();
-  }
-  FrameBackend(const FrameBackend&) = delete;
-  FrameBackend& operator=(const FrameBackend&) = delete;
 
   const Api& api() const override { return context_.api(); }
   ContextInfo info() const override { return context_.info(); }
