@@ -9,13 +9,18 @@ add_custom_command(OUTPUT ${embedded}
   COMMENT "Embedding the gallery scenes")
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(lightlab main.cpp common.cpp process.cpp comparison.cpp builtin_scenes.cpp ${command_sources} ${embedded} scene_stability.cpp stability/cases.cpp stability/evaluate.cpp stability/gl_run.cpp stability/verdict.cpp stability/report.cpp)
+add_executable(lightlab main.cpp common.cpp process.cpp builtin_scenes.cpp ${command_sources} ${embedded})
 target_include_directories(lightlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(lightlab PRIVATE LIGHTLAB_VERSION="${PROJECT_VERSION}"
   LIGHTLAB_COMMIT="${LIGHTLAB_COMMIT}")
 target_link_libraries(lightlab PRIVATE $<TARGET_NAME_IF_EXISTS:lightlab_window> $<$<TARGET_EXISTS:lightlab_window>:PkgConfig::ImGui> $<$<TARGET_EXISTS:lightlab_window>:PkgConfig::GLlib> lightlab_scene lightlab_image lightlab_gl
-  lightlab_reference lightlab_compare CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+  lightlab_reference lightlab_compare lightlab_verify CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(lightlab PRIVATE
   LIGHTLAB_OIIO_VERSION="${OpenImageIO_VERSION}" LIGHTLAB_TOML_VERSION="${tomlplusplus_VERSION}"
   LIGHTLAB_GLM_VERSION="${glm_VERSION}" LIGHTLAB_CLI11_VERSION="${CLI11_VERSION}"
   LIGHTLAB_JSON_VERSION="${nlohmann_json_VERSION}" LIGHTLAB_OSMESA_VERSION="${OSMesa_VERSION}")
+
+# The window application (app/window): a library of its own, linked above when it is built.
+if(LIGHTLAB_WINDOW)
+  add_subdirectory(window)
+endif()

@@ -4,6 +4,7 @@
 #include "scene/mesh.h"
 
 #include <iostream>
+#include <string>
 
 namespace lightlab::app {
 namespace {
@@ -24,8 +25,12 @@ int runCheck(const CheckArgs& a) {
     if (!a.quiet) {
       std::size_t triangles = 0;
       for (const auto& o : scene->objects) triangles += scene::triangleCount(o.mesh);
-      std::cout << arg << ": ok (" << scene->lights.size() << " lights, " << scene->objects.size()
-                << " objects, " << triangles << " triangles"
+      auto count = [](std::size_t n, const char* one, const char* many) {
+        return std::to_string(n) + " " + (n == 1 ? one : many);
+      };
+      std::cout << arg << ": ok (" << count(scene->lights.size(), "light", "lights") << ", "
+                << count(scene->objects.size(), "object", "objects") << ", "
+                << count(triangles, "triangle", "triangles")
                 << (scene::glRefusals(*scene).empty() ? "" : ", reference only") << ")\n";
     }
   }

@@ -1,8 +1,9 @@
 // lightlab compare SCENE --out DIR: GL against the reference at every level; images,
 // heatmaps, class masks, JSON; an idiff-like summary on stdout.
 #include "common.h"
-#include "comparison.h"
-#include "scene_stability.h"
+
+#include "verify/comparison.h"
+#include "verify/scene_stability.h"
 
 #include "image/atomic_file.h"
 
@@ -25,7 +26,7 @@ int runCompare(const CompareArgs& a) {
   std::string text;
   auto scene = loadSceneArg(a.scene, &text);
   if (!scene) return kExitBadInput;
-  CompareOptions o;
+  verify::CompareOptions o;
   o.outDir = a.out;
   o.levels = a.levels;
   o.driver = a.driver;
@@ -37,21 +38,27 @@ int runCompare(const CompareArgs& a) {
       return kExitBadInput;
     }
   }
+  selectDriver(a.driver);
+  // The probe level's child writes only its --probe-child-out file: no --out folder (it was
+  // created as ./compare, empty, wherever compare or conform ran).
+  if (!a.probeIn.empty()) {
+    const verify::ProbeChildOutcome child =
+        verify::runProbeChild(*scene, o.width, o.height, a.driver, a.probeIn, a.probeOut);
+    if (!child.error.empty()) std::cerr << "lightlab compare: error: " << child.error << "\n";
+    return child.exitCode;
+  }
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   if (ec) {
     std::cerr << "lightlab compare: error: --out " << a.out << ": " << ec.message() << "\n";
     return kExitBadInput;
   }
-  selectDriver(a.driver);
-  if (!a.probeIn.empty())
-    return runProbeChild(*scene, o.width, o.height, a.driver, a.probeIn, a.probeOut);
-  if (!a.noSoftpipe) o.probeChildExe = selfPath();
-  compare::SceneResult c = compareScene(*scene, o);
+  if (!a.noSoftpipe) o.probeChild = probeChildProcess();
+  compare::SceneResult c = verify::compareScene(*scene, o);
   c.sceneHash = sceneHash(text);
   if (!a.noStability && c.exitCode != kExitEnvironment && scene::glRefusals(*scene).empty()) {
-    SceneStabilityChecks checks(a.stabilityExpected.empty() ? defaultStabilityExpectedFile()
-                                                            : a.stabilityExpected);
+    verify::SceneStabilityChecks checks(a.stabilityExpected.empty() ? defaultStabilityExpectedFile()
+                                                                    : a.stabilityExpected);
     c.stability = checks.forScene(*scene);
     // A deviation GL makes in this scene's regime that no known-deviation entry explains.
     if (c.stability.unexpectedDeviations() > 0 && c.exitCode == kExitOk) c.exitCode = kExitFailed;

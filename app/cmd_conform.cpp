@@ -1,8 +1,9 @@
 // lightlab conform [SCENE…] --report DIR: compare over the gallery (default) or the given
 // scenes; a self-contained HTML report and the same in JSON.
 #include "common.h"
-#include "comparison.h"
-#include "scene_stability.h"
+
+#include "verify/comparison.h"
+#include "verify/scene_stability.h"
 
 #include "builtin_scenes.h"
 #include "image/atomic_file.h"
@@ -83,11 +84,11 @@ int runConform(const ConformArgs& a) {
               << ec.message() << ")\n";
     return kExitBadInput;
   }
-  CompareOptions o;
+  verify::CompareOptions o;
   o.outDir = a.report;
   o.levels = a.levels;
   o.driver = a.driver;
-  if (!a.noSoftpipe) o.probeChildExe = selfPath();
+  if (!a.noSoftpipe) o.probeChild = probeChildProcess();
   if (!a.size.empty()) {
     std::string error;
     if (!parseSize(a.size, o.width, o.height, error)) {
@@ -98,13 +99,13 @@ int runConform(const ConformArgs& a) {
   if (a.threads > 0) ::setenv("LP_NUM_THREADS", std::to_string(a.threads).c_str(), 1);
   selectDriver(a.driver);
   Progress progress("conform", scenes.size());
-  SceneStabilityChecks stabilityChecks(
+  verify::SceneStabilityChecks stabilityChecks(
       a.noStability
           ? ""
           : (a.stabilityExpected.empty() ? defaultStabilityExpectedFile() : a.stabilityExpected));
   for (const auto& [s, text] : scenes) {
     progress.step(s.name);
-    compare::SceneResult r = compareScene(s, o);
+    compare::SceneResult r = verify::compareScene(s, o);
     r.sceneHash = sceneHash(text);
     if (r.exitCode == kExitEnvironment) {
       std::cerr << "lightlab conform: error: " << r.error << "\n";
@@ -156,7 +157,8 @@ Runner addConform(CLI::App& cmd) {
   cmd.footer("Exit status: 0 when every disagreement is explained by --expected, 1 otherwise.");
   cmd.add_option("scenes", a->scenes, "scene files or built-in names (default: the gallery)");
   cmd.add_option("-r,--report", a->report, "report directory")->capture_default_str();
-  cmd.add_option("--expected", a->expected, "JSON list of known GL deviations (DESIGN.md)");
+  cmd.add_option("--expected", a->expected,
+                 "JSON list of known GL deviations (tests/expected_deviations.json)");
   cmd.add_option("--baseline", a->baseline, "an earlier conform.json: report what changed");
   cmd.add_option("--junit", a->junit, "also write a JUnit XML file");
   cmd.add_option("--level", a->levels,

@@ -130,7 +130,7 @@ int runGallery(const GalleryArgs& a) {
       const fs::path base = fs::path(a.out) / s.name;
       Provenance p{"lightlab reference (float)",
                    "OpenGL 2.1 §2.14.1",
-                   LIGHTLAB_COMMIT,
+                   verify::commit(),
                    cpuFeatures(),
                    "",
                    s.name};
@@ -162,7 +162,7 @@ int runGallery(const GalleryArgs& a) {
     renderer = r8.context.renderer + " — " + r8.context.version;
     Provenance p{r8.context.renderer,
                  r8.context.version,
-                 LIGHTLAB_COMMIT,
+                 verify::commit(),
                  cpuFeatures(),
                  std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "",
                  s.name};

@@ -1,6 +1,7 @@
 // lightlab info: the GL renderers found, versions, backends and libraries.
 // OSMesa reads GALLIUM_DRIVER once per process, so each driver is asked in a child process.
 #include "common.h"
+#include "process.h"
 
 #include <sys/wait.h>
 #include <array>
@@ -34,19 +35,16 @@ int runChild(const InfoArgs& a) {
 
 // Runs this program again as `info --child-driver D` and returns its one line.
 std::string askChild(const std::string& backend, const std::string& driver) {
-  // popen runs /bin/sh, whose /proc/self/exe is the shell: resolve our own path first.
   const std::string self = selfPath();
   if (self.empty()) return "error\tcannot find this program's path";
-  const std::string cmd = "'" + self + "' info --child-backend " + backend + " --child-driver " +
-                          driver + " 2>/dev/null";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return "error\tcannot start a child process";
-  std::string line;
-  std::array<char, 512> buf{};
-  while (std::fgets(buf.data(), int(buf.size()), pipe)) line += buf.data();
-  const int status = ::pclose(pipe);
-  if (line.empty())
-    return "error\tthe child process failed (status " + std::to_string(status) + ")";
+  ChildOptions child;
+  child.argv = {self, "info", "--child-backend", backend, "--child-driver", driver};
+  child.out = ChildStream::Capture;
+  child.err = ChildStream::Null;
+  const ChildResult ran = runProcess(child);
+  if (!ran.started) return "error\tcannot start a child process (" + ran.startError + ")";
+  std::string line = ran.out;
+  if (line.empty()) return "error\tthe child process failed (" + ran.status() + ")";
   if (!line.empty() && line.back() == '\n') line.pop_back();
   return line;
 }

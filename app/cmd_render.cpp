@@ -1,16 +1,19 @@
 // lightlab render SCENE -o FILE: one image; the format follows the extension.
 #include "common.h"
-#include "process.h"
 
 #include "reference/models.h"
 #include "reference/renderer.h"
 #include "scene/prepared.h"
+#include "verify/memory.h"
 
 #include <filesystem>
 #include <iostream>
 
 namespace lightlab::app {
 namespace {
+
+using verify::checkMemory;
+using verify::referenceBytesPerPixel;
 
 struct RenderArgs {
   std::string scene, output, renderer = "gl", backend = "osmesa", driver = "llvmpipe", size;
@@ -41,7 +44,7 @@ int renderReference(const scene::Scene& scene, const RenderArgs& a, int width, i
   }
   Provenance p{"lightlab reference (" + a.precision + ")",
                "OpenGL 2.1 §2.14.1",
-               LIGHTLAB_COMMIT,
+               verify::commit(),
                cpuFeatures(),
                "",
                hash};
@@ -92,7 +95,7 @@ int runRender(const RenderArgs& a) {
   }
   Provenance p{r.context.renderer,
                r.context.version,
-               LIGHTLAB_COMMIT,
+               verify::commit(),
                cpuFeatures(),
                std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "",
                sceneHash(text)};

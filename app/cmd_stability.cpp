@@ -7,21 +7,17 @@
 // (GL must not terminate on any input, §2.1.1) is restarted after the case it died in, and that
 // case is a deviation.
 #include "common.h"
-#include "scene_stability.h"
+#include "process.h"
 
 #include "gl/backend.h"
 #include "image/atomic_file.h"
-#include "stability/cases.h"
-#include "stability/evaluate.h"
-#include "stability/gl_run.h"
-#include "stability/report.h"
-#include "stability/verdict.h"
-
-#include <sys/wait.h>
-#include <unistd.h>
+#include "verify/stability/cases.h"
+#include "verify/stability/evaluate.h"
+#include "verify/stability/gl_run.h"
+#include "verify/stability/report.h"
+#include "verify/stability/verdict.h"
 
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -34,7 +30,7 @@ namespace lightlab::app {
 namespace {
 
 namespace fs = std::filesystem;
-using namespace stability;
+using namespace verify::stability;
 
 struct StabilityArgs {
   std::string report = "stability";
@@ -89,7 +85,7 @@ int runChild(const StabilityArgs& a) {
   }
   const gl::ContextInfo info = created.backend->info();
   std::cout << "INFO\t" << info.renderer << "\t" << info.version << std::endl;
-  // softpipe crashes in feedback mode (LLVMPIPE.md): the probe level only.
+  // softpipe crashes in feedback mode (docs/stability.md): the probe level only.
   const bool feedback = info.renderer.rfind("softpipe", 0) != 0;
   for (std::size_t i = a.childFrom; i < cases.size(); ++i) {
     std::cout << "START\t" << i << std::endl;
@@ -133,16 +129,12 @@ int runReproChild(const StabilityArgs& a) {
 
 // --- the parent ------------------------------------------------------------------------------
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-std::string commonArgs(const StabilityArgs& a) {
-  std::string s = " stability --seed " + std::to_string(a.seed);
-  for (const std::string& f : a.filters) s += " --filter " + quote(f);
-  return s;
+// This program again: `stability --seed S [--filter F]…`, then `more`.
+std::vector<std::string> childArgs(const StabilityArgs& a, std::vector<std::string> more) {
+  std::vector<std::string> argv{selfPath(), "stability", "--seed", std::to_string(a.seed)};
+  for (const std::string& f : a.filters) argv.insert(argv.end(), {"--filter", f});
+  argv.insert(argv.end(), more.begin(), more.end());
+  return argv;
 }
 
 struct DriverRun {
@@ -155,20 +147,19 @@ DriverRun runDriver(const StabilityArgs& a, const std::string& driver, std::size
   DriverRun out;
   std::size_t from = 0;
   while (from < count) {
-    const std::string cmd = quote(selfPath()) + commonArgs(a) + " --child-driver " + driver +
-                            " --child-from " + std::to_string(from) + " 2>/dev/null";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (!pipe) {
-      out.error = "cannot start a child process";
+    ChildOptions child;
+    child.argv = childArgs(a, {"--child-driver", driver, "--child-from", std::to_string(from)});
+    child.out = ChildStream::Capture;
+    child.err = ChildStream::Null;
+    const ChildResult ran = runProcess(child);
+    if (!ran.started) {
+      out.error = "cannot start a child process (" + ran.startError + ")";
       return out;
     }
     std::optional<std::size_t> started;
-    char* line = nullptr;
-    std::size_t capacity = 0;
-    ssize_t n;
-    while ((n = ::getline(&line, &capacity, pipe)) > 0) {
-      std::string text(line, std::size_t(n));
-      if (!text.empty() && text.back() == '\n') text.pop_back();
+    std::istringstream lines(ran.out);
+    std::string text;
+    while (std::getline(lines, text)) {
       if (text.rfind("INFO\t", 0) == 0) {
         const std::size_t tab = text.find('\t', 5);
         out.renderer = text.substr(5, tab - 5);
@@ -191,21 +182,16 @@ DriverRun runDriver(const StabilityArgs& a, const std::string& driver, std::size
         from = index + 1;
       }
     }
-    std::free(line);
-    const int status = ::pclose(pipe);
     if (!out.error.empty()) return out;
     if (from >= count) break;
     if (!started) {
-      out.error =
-          "the " + driver + " child process gave no result (status " + std::to_string(status) + ")";
+      out.error = "the " + driver + " child process gave no result (" + ran.status() + ")";
       return out;
     }
     // It died inside case `started`.
     GlCaseRun crashed;
     crashed.crashed = true;
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    const int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-    crashed.crash = sig ? "signal " + std::to_string(sig) : "exit status " + std::to_string(code);
+    crashed.crash = ran.status();
     out.runs[*started] = crashed;
     from = *started + 1;
   }
@@ -221,46 +207,13 @@ bool readFile(const std::string& path, std::string& text) {
   return true;
 }
 
-std::string channelName(int k) {
-  static const char* names[] = {"red", "green", "blue", "alpha"};
-  return k >= 0 && k < 4 ? names[k] : "colour";
-}
-
 // The reproduction of a deviation: the deciding finding's probe on its driver, in a fresh
 // context (a child process), the C program compiled and run when a C compiler is there.
 std::optional<ReproductionFiles> writeReproduction(const StabilityArgs& a, const CaseResult& r) {
   const Case& c = *r.c;
-  std::optional<std::size_t> probe;
-  std::string driver = "llvmpipe";
-  const Finding* deciding = nullptr;
-  bool useRaster = false;
-  auto isRaster = [](Renderer x) {
-    return x == Renderer::LlvmpipeRaster || x == Renderer::SoftpipeRaster;
-  };
-  // A triangle first (the plainest program: no id pass), then a probe point or feedback.
-  auto pick = [&](bool raster) -> const Finding* {
-    for (const Finding& f : r.findings)
-      if (f.verdict == Verdict::Deviation && isGl(f.renderer) && f.channel >= 0 &&
-          isRaster(f.renderer) == raster)
-        return &f;
-    return nullptr;
-  };
-  deciding = pick(true);
-  if (!deciding) deciding = pick(false);
-  if (deciding) {
-    probe = deciding->probe;
-    useRaster = isRaster(deciding->renderer);
-    driver = deciding->renderer == Renderer::SoftpipeProbe ||
-                     deciding->renderer == Renderer::SoftpipeRaster
-                 ? "softpipe"
-                 : "llvmpipe";
-  }
-  if (!probe) {
-    if (c.probes.empty()) return std::nullopt;
-    probe = 0;  // a refusal, a crash or a GL error: the first probe shows it
-    if (r.softpipe && !r.llvmpipe) driver = "softpipe";
-    if (r.llvmpipe && r.softpipe && r.why.rfind("softpipe", 0) == 0) driver = "softpipe";
-  }
+  const std::optional<ReproductionPlan> plan = planReproduction(r);
+  if (!plan) return std::nullopt;
+  const std::string& driver = plan->driver;
   ReproductionFiles files;
   files.caseName = c.name;
   files.dir = "repro/" + c.name;
@@ -272,81 +225,55 @@ std::optional<ReproductionFiles> writeReproduction(const StabilityArgs& a, const
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return std::nullopt;
-  const ProbeEvaluation& pe = r.evaluation.probes.at(*probe);
-  const std::string expected = "r g b a = " + rgbaText(pe.probe.truth) + " (allowance " +
-                               formatNumber(double(pe.probe.glBound[0])) + " " +
-                               formatNumber(double(pe.probe.glBound[1])) + " " +
-                               formatNumber(double(pe.probe.glBound[2])) + ")";
+  const std::string expected = reproductionExpected(r, plan->probe);
   {
     std::ofstream seed(dir / files.program, std::ios::trunc);
     seed << expected << "\n";
   }
-  const std::string cmd = quote(selfPath()) + " stability --seed " + std::to_string(a.seed) +
-                          " --child-repro " + quote(c.name) + " --child-probe " +
-                          std::to_string(*probe) + (useRaster ? " --child-raster" : "") +
-                          " --child-driver " + driver + " --child-out " +
-                          quote((dir / files.program).string()) + " 2>&1";
-  std::string childOutput;
-  if (FILE* pipe = ::popen(cmd.c_str(), "r")) {
-    char buffer[512];
-    while (std::fgets(buffer, sizeof buffer, pipe)) childOutput += buffer;
-    ::pclose(pipe);
-  }
-
-  std::ostringstream readme;
-  readme << "lightlab stability: case " << c.name << " (" << familyName(c.family) << ")\n\n"
-         << c.what << "\nSpecification: " << c.spec << "\n\nVerdict: deviation. " << r.why
-         << "\n\n";
-  const Probe& p = c.probes.at(*probe);
-  readme << "Probe " << *probe << " (" << p.label << "): eye-space position (" << p.position.x
-         << ", " << p.position.y << ", " << p.position.z << "), normal (" << p.normal.x << ", "
-         << p.normal.y << ", " << p.normal.z << ")" << (p.back ? ", back face" : "") << "\n";
-  readme << "The specification's value (the reference in __float128):\n  "
-         << rgbaText(pe.probe.truth)
-         << "\nIts allowance (10^-5 per operation through the condition numbers):\n  "
-         << formatNumber(double(pe.probe.glBound[0])) << " "
-         << formatNumber(double(pe.probe.glBound[1])) << " "
-         << formatNumber(double(pe.probe.glBound[2])) << " "
-         << formatNumber(double(pe.probe.glBound[3])) << "\n";
-  if (deciding)
-    readme << "GL (" << rendererName(deciding->renderer) << "), " << channelName(deciding->channel)
-           << ": " << deciding->value << " against " << deciding->truth << ": error "
-           << formatNumber(deciding->error) << " > allowance " << formatNumber(deciding->bound)
-           << "\n";
-  readme
-      << "\nFiles:\n  scene.toml  the case's state as a scene (lights in eye space; the probe in "
-         "a comment)\n  repro.c     the genuine GL calls lightlab issued for this probe, on a "
-         "fresh OSMesa context, 1x1 float buffer; it prints the pixel\n\n"
-      << "Build and run:\n  cc repro.c -o repro -lOSMesa -lm && GALLIUM_DRIVER=" << driver
-      << " ./repro out.ppm out.pfm\n\nChild output when it was recorded:\n  " << childOutput;
+  ChildOptions repro;
+  repro.argv = {selfPath(),      "stability", "--seed",        std::to_string(a.seed),
+                "--child-repro", c.name,      "--child-probe", std::to_string(plan->probe)};
+  if (plan->raster) repro.argv.push_back("--child-raster");
+  repro.argv.insert(repro.argv.end(),
+                    {"--child-driver", driver, "--child-out", (dir / files.program).string()});
+  repro.out = ChildStream::Capture;
+  repro.err = ChildStream::Stdout;
+  const std::string childOutput = runProcess(repro).out;
 
   // Compile and run it (the reproduction is checked, not assumed).
-  if (a.verifyRepro && std::system("command -v cc >/dev/null 2>&1") == 0) {
-    const std::string build = "cd " + quote(dir.string()) +
-                              " && cc -O0 -w repro.c -o repro -lOSMesa -lm >build.log 2>&1 && "
-                              "GALLIUM_DRIVER=" +
-                              driver + " ./repro out.ppm out.pfm 2>/dev/null";
-    std::string ran;
-    if (FILE* pipe = ::popen(build.c_str(), "r")) {
-      char buffer[512];
-      while (std::fgets(buffer, sizeof buffer, pipe)) ran += buffer;
-      const int status = ::pclose(pipe);
-      files.verified = status == 0 ? "compiled and run: " + ran : "the program failed: " + ran;
+  files.verified = "not compiled (no C compiler, or --no-verify)";
+  if (a.verifyRepro) {
+    ChildOptions build;
+    build.argv = {"cc", "-O0", "-w", "repro.c", "-o", "repro", "-lOSMesa", "-lm"};
+    build.cwd = dir.string();
+    build.out = ChildStream::File;
+    build.outFile = (dir / "build.log").string();
+    build.err = ChildStream::Stdout;
+    const ChildResult built = runProcess(build);
+    if (!built.notFound) {
+      ChildResult ran;
+      if (built.ok()) {
+        ChildOptions run;
+        run.argv = {(fs::absolute(dir) / "repro").string(), "out.ppm", "out.pfm"};
+        run.cwd = dir.string();
+        run.env = {{"GALLIUM_DRIVER", driver}};
+        run.out = ChildStream::Capture;
+        run.err = ChildStream::Null;
+        ran = runProcess(run);
+      }
+      files.verified = ran.ok() ? "compiled and run: " + ran.out : "the program failed: " + ran.out;
     }
     while (!files.verified.empty() && files.verified.back() == '\n') files.verified.pop_back();
     for (char& ch : files.verified)
       if (ch == '\n') ch = ';';
-  } else {
-    files.verified = "not compiled (no C compiler, or --no-verify)";
   }
-  readme << "\nVerified here: " << files.verified << "\n";
   {
     std::ofstream out(dir / files.readme, std::ios::trunc);
-    out << readme.str();
+    out << reproductionReadme(r, *plan, childOutput, files.verified);
   }
   {
     std::ofstream out(dir / files.scene, std::ios::trunc);
-    out << sceneToml(c, *probe,
+    out << sceneToml(c, plan->probe,
                      "lightlab stability case " + c.name + ": " + c.what + "\n" + r.why +
                          "\nSpecification: " + c.spec + "\nExpected at the probe: " + expected);
   }
@@ -424,24 +351,15 @@ int runStability(const StabilityArgs& a) {
   }
 
   // Verdicts against the known list.
-  int unexpected = 0, violations = 0;
-  std::map<std::string, int> counts;
-  for (const CaseResult& r : input.results) {
-    ++counts[verdictName(r.verdict)];
-    violations += int(r.boundViolations.size());
-    if (r.verdict != Verdict::Deviation) continue;
-    bool listed = false;
-    for (const ExpectedDeviation& e : expected) listed = listed || e.caseName == r.c->name;
-    if (!listed) ++unexpected;
-    if (auto files = writeReproduction(a, r)) input.reproductions.push_back(*files);
-  }
+  const SuiteTally tally = tallySuite(input.results, expected);
+  for (const CaseResult& r : input.results)
+    if (r.verdict == Verdict::Deviation)
+      if (auto files = writeReproduction(a, r)) input.reproductions.push_back(*files);
   std::cout << "\n";
   for (const CaseResult& r : input.results) {
     if (r.verdict != Verdict::Deviation) continue;
-    bool listed = false;
-    for (const ExpectedDeviation& e : expected) listed = listed || e.caseName == r.c->name;
-    std::cout << (listed ? "known deviation   " : "NEW DEVIATION     ") << r.c->name << ": "
-              << r.why << "\n";
+    std::cout << (isListed(expected, r.c->name) ? "known deviation   " : "NEW DEVIATION     ")
+              << r.c->name << ": " << r.why << "\n";
     for (std::size_t k = 0; k < r.findings.size() && k < 3; ++k) {
       const Finding& f = r.findings[k];
       if (f.verdict != Verdict::Deviation) break;
@@ -452,16 +370,8 @@ int runStability(const StabilityArgs& a) {
                 << "\n";
     }
   }
-  for (const ExpectedDeviation& e : expected) {
-    bool found = false, present = false;
-    for (const CaseResult& r : input.results) {
-      if (r.c->name != e.caseName) continue;
-      present = true;
-      found = r.verdict == Verdict::Deviation;
-    }
-    if (present && !found)
-      std::cout << "no longer happens: " << e.caseName << " (listed in " << expectedFile << ")\n";
-  }
+  for (const std::string& name : tally.noLongerHappen)
+    std::cout << "no longer happens: " << name << " (listed in " << expectedFile << ")\n";
   for (const CaseResult& r : input.results)
     for (const std::string& v : r.boundViolations)
       std::cout << "BOUND VIOLATED    " << r.c->name << ": " << v << "\n";
@@ -486,11 +396,11 @@ int runStability(const StabilityArgs& a) {
     return kExitBadInput;
   }
   std::cout << "\n" << input.results.size() << " cases:";
-  for (const auto& [v, n] : counts) std::cout << " " << n << " " << v;
-  std::cout << "; " << unexpected << " unexpected deviation(s)";
-  if (violations) std::cout << "; " << violations << " bound violation(s)";
+  for (const auto& [v, n] : tally.counts) std::cout << " " << n << " " << v;
+  std::cout << "; " << tally.unexpected << " unexpected deviation(s)";
+  if (tally.violations) std::cout << "; " << tally.violations << " bound violation(s)";
   std::cout << ". Report: " << (fs::path(a.report) / "index.html").string() << "\n";
-  return unexpected > 0 || violations > 0 ? kExitFailed : kExitOk;
+  return tally.unexpected > 0 || tally.violations > 0 ? kExitFailed : kExitOk;
 }
 
 }  // namespace

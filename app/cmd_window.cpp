@@ -1,9 +1,9 @@
 // lightlab window [SCENE]: the picture and the genuine GL calls that made it, every value
-// editable live (lib/gl/window).
+// editable live (app/window, through its one header window/window_app.h).
 #include "common.h"
 
 #if LIGHTLAB_HAS_WINDOW
-#include "gl/window/window_app.h"
+#include "window/window_app.h"
 
 #include <nlohmann/json.hpp>
 #endif

@@ -3,11 +3,8 @@
 #include "process.h"
 
 #include "builtin_scenes.h"
-#include "gl/driver.h"
-#include "scene/prepared.h"
 
 #include <unistd.h>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -33,8 +30,13 @@ std::optional<scene::Scene> loadSceneArg(const std::string& arg, std::string* te
     result = scene::parseScene(source, std::string("scenes/") + b->name + ".toml");
     if (result.scene) result.scene->name = b->name;
   } else {
-    std::cerr << "lightlab: error: '" << arg
-              << "' is neither a scene file nor a built-in scene (lightlab gallery --list)\n";
+    std::vector<std::string_view> names;
+    for (const BuiltinScene& builtin : builtinScenes()) names.push_back(builtin.name);
+    const auto suggestion = scene::closestName(arg, names);
+    std::cerr << "lightlab: error: '" << arg << "' is neither a scene file nor a built-in scene"
+              << (suggestion ? " (did you mean '" + std::string(*suggestion) + "'?)"
+                             : std::string(" (lightlab gallery --list)"))
+              << "\n";
     return std::nullopt;
   }
   for (const auto& d : result.diagnostics) std::cerr << d.format() << "\n";
@@ -79,6 +81,29 @@ std::string selfPath() {
   return ec ? std::string() : p.string();
 }
 
+verify::ProbeChildRunner probeChildProcess() {
+  return [](const verify::ProbeChildRequest& r) -> std::string {
+    ChildOptions child;
+    child.argv = {selfPath(),
+                  "compare",
+                  r.scene,
+                  "--size",
+                  std::to_string(r.width) + "x" + std::to_string(r.height),
+                  "--driver",
+                  r.driver,
+                  "--probe-child-in",
+                  r.inPath,
+                  "--probe-child-out",
+                  r.outPath};
+    // OSMesa reads GALLIUM_DRIVER once per process: another driver needs another process.
+    child.env = {{"GALLIUM_DRIVER", r.driver}};
+    child.out = ChildStream::Null;
+    const ChildResult ran = runProcess(child);
+    if (ran.ok()) return {};
+    return "the " + r.driver + " child process failed (" + ran.status() + ")";
+  };
+}
+
 std::string checkedInListFile(const std::string& name) {
   std::vector<std::filesystem::path> candidates{std::filesystem::path("tests") / name};
   const std::filesystem::path self = selfPath();
@@ -91,6 +116,8 @@ std::string checkedInListFile(const std::string& name) {
   return "";
 }
 
+std::string defaultStabilityExpectedFile() { return checkedInListFile("expected_stability.json"); }
+
 std::string sceneHash(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : text) {
@@ -100,20 +127,6 @@ std::string sceneHash(const std::string& text) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
-}
-
-std::string cpuFeatures() {
-  std::string f;
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("fma")) f += "fma ";
-  if (__builtin_cpu_supports("avx2")) f += "avx2 ";
-  if (__builtin_cpu_supports("avx512f")) f += "avx512f ";
-  if (!f.empty()) f.pop_back();
-  return f.empty() ? "none" : f;
-}
-
-int imageWriteExit(const std::string& error) {
-  return image::isModuleError(error) ? kExitEnvironment : kExitBadInput;
 }
 
 image::Metadata metadataFor(const Provenance& p) {
@@ -128,9 +141,7 @@ image::Metadata metadataFor(const Provenance& p) {
   return m;
 }
 
-std::string versionString() {
-  return std::string("lightlab ") + LIGHTLAB_VERSION + " (commit " + LIGHTLAB_COMMIT + ")";
-}
+std::string versionString() { return verify::versionLine(); }
 
 Progress::Progress(std::string what, std::size_t total)
     : what_(std::move(what)), total_(total), tty_(::isatty(2) != 0) {}
@@ -144,69 +155,6 @@ void Progress::step(const std::string& item) {
 
 Progress::~Progress() {
   if (tty_ && done_ > 0) std::fprintf(stderr, "\r\033[K");
-}
-
-GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, int height,
-                  const std::string& driver, gl::BackendKind backendKind, int eglDevice,
-                  bool rgba8AsFloat) {
-  GlRender out;
-  if (auto refusals = scene::glRefusals(scene); !refusals.empty()) {
-    out.error = "GL cannot render scene '" + scene.name + "' (target = \"reference\"):";
-    for (const auto& r : refusals) out.error += "\n  " + r;
-    out.exitCode = kExitBadInput;
-    return out;
-  }
-  const scene::PreparedScene prepared = scene::prepare(scene, width, height);
-  const bool floatBuffer = format == gl::PixelFormat::RGBA32F;
-  if (std::string memory =
-          checkMemory(std::string("a GL render (") + (floatBuffer ? "RGBA32F" : "RGBA8") + ")",
-                      prepared.width, prepared.height, glBytesPerPixel(floatBuffer));
-      !memory.empty()) {
-    out.error = memory;
-    out.exitCode = kExitBadInput;
-    return out;
-  }
-  gl::BackendOptions options;
-  options.kind = backendKind;
-  options.eglDevice = eglDevice;
-  options.driver = driver;
-  options.width = prepared.width;
-  options.height = prepared.height;
-  options.format = format;
-  gl::BackendResult created = gl::createBackend(options);
-  if (!created.backend) {
-    out.error = created.error;
-    out.exitCode = kExitEnvironment;
-    return out;
-  }
-  gl::Backend& backend = *created.backend;
-  out.context = backend.info();
-  out.yDown = backend.yDown();
-  const auto start = std::chrono::steady_clock::now();
-  gl::Driver glDriver(backend);
-  // render needs no trace data (trace does): skip copying the meshes into the CallTrace.
-  gl::DrawResult drawn = glDriver.draw(scene, prepared, gl::DrawOptions{false});
-  if (!drawn.ok()) {
-    out.error = drawn.error;
-    out.exitCode = kExitFailed;
-    return out;
-  }
-  std::string readError;
-  if (format == gl::PixelFormat::RGBA32F || rgba8AsFloat) {
-    out.color = image::Image(prepared.width, prepared.height);
-    readError = backend.readPixels(out.color.pixels.data());
-  }
-  if (readError.empty() && format == gl::PixelFormat::RGBA8) {
-    out.color8 = image::Image8(prepared.width, prepared.height);
-    readError = backend.readPixels8(out.color8.pixels.data());
-  }
-  if (!readError.empty()) {
-    out.error = "reading the pixels back: " + readError;
-    out.exitCode = kExitFailed;
-    return out;
-  }
-  out.drawSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
 }
 
 }  // namespace lightlab::app

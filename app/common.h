@@ -5,6 +5,10 @@
 #include "image/image.h"
 #include "scene/load.h"
 #include "scene/scene.h"
+#include "verify/comparison.h"
+#include "verify/gl_render.h"
+#include "verify/outcome.h"
+#include "verify/provenance.h"
 
 #include <CLI/CLI.hpp>
 
@@ -15,14 +19,17 @@
 
 namespace lightlab::app {
 
-// Exit codes (DESIGN.md).
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailed = 1;       // comparison failed / deviation found
-inline constexpr int kExitBadInput = 2;     // bad usage, scene, option or output path
-inline constexpr int kExitEnvironment = 3;  // no GL context, no EGL display, no window display
-// The exit status for an image that could not be written: 3 when the OpenImageIO module is
-// missing (image::isModuleError), else 2 (the output path).
-int imageWriteExit(const std::string& error);
+// Exit codes: 0 ok, 1 a comparison failed or a deviation was found, 2 bad input (usage, scene,
+// option, output path), 3 the environment (no GL context, no EGL display, no window display).
+// They are the outcomes the verification results carry (verify/outcome.h).
+using verify::imageWriteExit;
+using verify::kExitBadInput;
+using verify::kExitEnvironment;
+using verify::kExitFailed;
+using verify::kExitOk;
+
+using verify::GlRender;  // one GL render of a scene (verify/gl_render.h)
+using verify::renderGl;
 
 // A scene argument is a file path or the name of a built-in gallery scene.
 struct LoadedScene {
@@ -43,10 +50,15 @@ void selectDriver(const std::string& driver);
 
 // This program's own path (/proc/self/exe), to start child processes of it.
 std::string selfPath();
+// The probe level's other driver: this program again, `compare SCENE --probe-child-in …` with
+// GALLIUM_DRIVER set, its stdout discarded (verify::CompareOptions::probeChild).
+verify::ProbeChildRunner probeChildProcess();
 // A list checked in under tests/ (expected_deviations.json, expected_stability.json): from the
 // current directory, else from the source tree the binary was built in (build-<x>/app/lightlab);
 // "" when neither has it.
 std::string checkedInListFile(const std::string& name);
+// tests/expected_stability.json, found so; "" when there is none.
+std::string defaultStabilityExpectedFile();
 
 // 64-bit FNV-1a of a scene's source, hex: identifies the scene in reports.
 std::string sceneHash(const std::string& text);
@@ -54,7 +66,7 @@ std::string sceneHash(const std::string& text);
 struct Provenance {
   std::string renderer, version, commit, cpuFeatures, lpNumThreads, sceneHash;
 };
-std::string cpuFeatures();  // "fma avx2" as this CPU has them
+using verify::cpuFeatures;  // "fma avx2" as this CPU has them
 image::Metadata metadataFor(const Provenance& p);
 
 // Registers --version-style options shared by commands.
@@ -87,27 +99,5 @@ Runner addConform(CLI::App& app);
 Runner addStudy(CLI::App& app);
 Runner addInspect(CLI::App& app);
 Runner addStability(CLI::App& app);
-
-}  // namespace lightlab::app
-
-namespace lightlab::app {
-
-// One GL render of a scene through a headless backend, in the given buffer format.
-struct GlRender {
-  image::Image color;  // RGBA float (an RGBA8 buffer as x/255; see rgba8AsFloat), row 0 at the top
-  image::Image8 color8;  // the raw bytes of an RGBA8 buffer
-  gl::ContextInfo context;
-  std::string error;
-  int exitCode = kExitOk;  // kExitEnvironment for a context failure, kExitFailed for a GL error
-  double drawSeconds = 0;  // the draw and read-back, context creation excluded
-  bool yDown = true;       // gl::Backend::yDown of the context it was drawn in
-};
-// eglDevice: with BackendKind::Egl, -1 for Mesa's surfaceless platform, else the index of an
-// EGL_EXT_platform_device device (lightlab info lists them).
-// rgba8AsFloat: an RGBA8 render also fills `color` (the comparison diffs it). Without, only
-// `color8`: a 1024² render then skips a 16 MiB buffer's zeroing, faulting and conversion.
-GlRender renderGl(const scene::Scene& scene, gl::PixelFormat format, int width, int height,
-                  const std::string& driver, gl::BackendKind backend = gl::BackendKind::OSMesa,
-                  int eglDevice = -1, bool rgba8AsFloat = true);
 
 }  // namespace lightlab::app

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     try {
       return run();
     } catch (const std::bad_alloc&) {
-      // An allocation the estimates did not foresee (process.h's checkMemory covers images).
+      // An allocation the estimates did not foresee (verify/memory.h's checkMemory covers images).
       std::cerr << "lightlab " << sub->get_name()
                 << ": error: out of memory (std::bad_alloc); a smaller --size or fewer --threads "
                    "may fit\n";

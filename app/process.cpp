@@ -2,16 +2,19 @@
 
 #include <dirent.h>
 #include <fcntl.h>
-#include <sys/resource.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <sstream>
+
+extern char** environ;
 
 namespace lightlab::app {
 namespace {
@@ -29,7 +32,7 @@ Place gPlaces[kMaxPlaces];
 int gPlaceCount = 0;
 char gMarker[32];  // ".tmp<pid>": atomic_file.h's temporaries carry it, followed by '.' or end
 std::size_t gMarkerLength = 0;
-char gProbePrefix[48];  // "lightlab-probes-<pid>-": comparison.cpp's probe files in TMPDIR
+char gProbePrefix[48];  // "lightlab-probes-<pid>-": verify/comparison.cpp's probe files in TMPDIR
 std::size_t gProbePrefixLength = 0;
 
 void addPlace(const std::string& path, int depth) {
@@ -81,7 +84,7 @@ void removeTemporariesIn(int dir, int depth) {
   }
 }
 
-volatile sig_atomic_t gChild = 0;  // setChildProcess: read by the handler
+volatile sig_atomic_t gChild = 0;  // the child runProcess waits for: read by the handler
 
 extern "C" void onTerminatingSignal(int signal) {
   const int saved = errno;
@@ -102,31 +105,6 @@ std::string parentOf(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";
   return slash == 0 ? "/" : path.substr(0, slash);
-}
-
-// Address space that loading the image module (OpenImageIO and its libraries) adds: VmSize
-// grew by 388 MiB when it loaded into a process holding lightlab's own libraries (Debian 12,
-// OpenImageIO 2.4.7), rounded up. Counted even where a command loaded it already: an
-// overestimate of a small, fixed part of the limit.
-constexpr double kImageModuleBytes = 400.0 * 1024 * 1024;
-
-std::string gib(double bytes) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f GiB", bytes / double(1u << 30));
-  return text;
-}
-
-// /proc/meminfo's value for `key`, in bytes; 0 when absent.
-std::uint64_t meminfo(const char* key) {
-  std::ifstream in("/proc/meminfo");
-  std::string name;
-  std::uint64_t kib = 0;
-  std::string unit;
-  while (in >> name >> kib) {
-    std::getline(in, unit);
-    if (name == key) return kib * 1024u;
-  }
-  return 0;
 }
 
 }  // namespace
@@ -164,54 +142,179 @@ void installSignalCleanup(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
 }
 
-void setChildProcess(int pid) { gChild = pid; }
+namespace {
 
-std::string checkMemory(const std::string& what, int width, int height, double bytesPerPixel,
-                        std::uint64_t fixedBytes) {
-  const double need = double(width) * double(height) * bytesPerPixel + double(fixedBytes);
-  std::ostringstream reason;
-  reason << what << " needs about " << gib(need) << " of memory (" << width << " x " << height
-         << " pixels at " << bytesPerPixel << " bytes each)";
-  rlimit limit{};
-  if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
-    // What is mapped now (the libraries, llvmpipe's threads) counts against the limit too, and
-    // so does the image module, which loads only to write the result (image_module.h).
-    std::uint64_t pages = 0;
-    std::ifstream statm("/proc/self/statm");
-    statm >> pages;
-    const double mapped = double(pages) * double(::sysconf(_SC_PAGESIZE)) + kImageModuleBytes;
-    const double left = double(limit.rlim_cur) - mapped;
-    if (need > left) {
-      reason << "; the address-space limit (ulimit -v) is " << gib(double(limit.rlim_cur))
-             << ", of which " << gib(left > 0 ? left : 0) << " is left";
-      return reason.str();
+// The child's environment: this process's, with `env` set over it.
+std::vector<std::string> childEnvironment(
+    const std::vector<std::pair<std::string, std::string>>& env) {
+  std::vector<std::string> out;
+  for (char** e = environ; e && *e; ++e) {
+    const std::string entry = *e;
+    bool replaced = false;
+    for (const auto& [name, value] : env)
+      replaced = replaced || entry.compare(0, name.size() + 1, name + "=") == 0;
+    if (!replaced) out.push_back(entry);
+  }
+  for (const auto& [name, value] : env) out.push_back(name + "=" + value);
+  return out;
+}
+
+std::vector<char*> pointers(std::vector<std::string>& strings) {
+  std::vector<char*> p;
+  for (std::string& s : strings) p.push_back(s.data());
+  p.push_back(nullptr);
+  return p;
+}
+
+// The pipes and files of one child, closed however runChild returns.
+struct Fds {
+  std::vector<int> fds;
+  int add(int fd) {
+    if (fd >= 0) fds.push_back(fd);
+    return fd;
+  }
+  void close(int& fd) {
+    if (fd < 0) return;
+    ::close(fd);
+    fds.erase(std::remove(fds.begin(), fds.end(), fd), fds.end());
+    fd = -1;
+  }
+  ~Fds() {
+    for (int fd : fds) ::close(fd);
+  }
+};
+
+}  // namespace
+
+std::string ChildResult::status() const {
+  if (!started) return startError;
+  if (signal) return "signal " + std::to_string(signal);
+  return "exit status " + std::to_string(exitCode);
+}
+
+ChildResult runProcess(const ChildOptions& o) {
+  ChildResult r;
+  if (o.argv.empty() || o.argv[0].empty()) {
+    r.startError = "no program to start";
+    return r;
+  }
+  Fds fds;
+  posix_spawn_file_actions_t actions;
+  ::posix_spawn_file_actions_init(&actions);
+  struct ActionsGuard {
+    posix_spawn_file_actions_t* a;
+    ~ActionsGuard() { ::posix_spawn_file_actions_destroy(a); }
+  } guard{&actions};
+  // Per stream (1, 2): the read end of its pipe in this process, −1 for none.
+  int readEnd[3] = {-1, -1, -1};
+  for (int target : {1, 2}) {
+    const ChildStream how = target == 1 ? o.out : o.err;
+    const std::string& file = target == 1 ? o.outFile : o.errFile;
+    switch (how) {
+      case ChildStream::Inherit:
+        break;
+      case ChildStream::Stdout:
+        if (target == 2) ::posix_spawn_file_actions_adddup2(&actions, 1, 2);
+        break;
+      case ChildStream::Null:
+      case ChildStream::File: {
+        const int fd =
+            fds.add(how == ChildStream::Null
+                        ? ::open("/dev/null", O_WRONLY | O_CLOEXEC)
+                        : ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+        if (fd < 0) {
+          r.startError = (how == ChildStream::Null ? std::string("/dev/null") : file) + ": " +
+                         std::strerror(errno);
+          return r;
+        }
+        ::posix_spawn_file_actions_adddup2(&actions, fd, target);
+        break;
+      }
+      case ChildStream::Capture: {
+        int p[2];
+        if (::pipe2(p, O_CLOEXEC) != 0) {
+          r.startError = std::string("cannot make a pipe: ") + std::strerror(errno);
+          return r;
+        }
+        readEnd[target] = fds.add(p[0]);
+        fds.add(p[1]);
+        ::posix_spawn_file_actions_adddup2(&actions, p[1], target);
+        break;
+      }
     }
   }
-  const double available = double(meminfo("MemAvailable:")) + double(meminfo("SwapFree:"));
-  if (available > 0 && need > available) {
-    reason << "; this machine has " << gib(available) << " available (MemAvailable + SwapFree)";
-    return reason.str();
+  if (!o.cwd.empty()) ::posix_spawn_file_actions_addchdir_np(&actions, o.cwd.c_str());
+  std::vector<std::string> argv = o.argv;
+  std::vector<std::string> env = childEnvironment(o.env);
+  std::vector<char*> cargv = pointers(argv), cenv = pointers(env);
+  pid_t pid = -1;
+  const bool search = o.argv[0].find('/') == std::string::npos;
+  const int spawned =
+      search ? ::posix_spawnp(&pid, argv[0].c_str(), &actions, nullptr, cargv.data(), cenv.data())
+             : ::posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, cargv.data(), cenv.data());
+  // The child holds its own copies: only the read ends stay open here.
+  for (int fd : std::vector<int>(fds.fds))
+    if (fd != readEnd[1] && fd != readEnd[2]) {
+      int copy = fd;
+      fds.close(copy);
+    }
+  if (spawned != 0) {
+    r.notFound = spawned == ENOENT;
+    r.startError = "cannot start " + o.argv[0] + ": " + std::strerror(spawned);
+    return r;
   }
-  return {};
+  r.started = true;
+  gChild = pid;  // a terminating signal to this process reaches the child too
+  char buffer[4096];
+  while (readEnd[1] >= 0 || readEnd[2] >= 0) {
+    pollfd p[2];
+    int n = 0;
+    for (int target : {1, 2})
+      if (readEnd[target] >= 0) p[n++] = {readEnd[target], POLLIN, 0};
+    if (::poll(p, nfds_t(n), -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (int k = 0; k < n; ++k) {
+      if (!(p[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      const int target = p[k].fd == readEnd[1] ? 1 : 2;
+      const ssize_t got = ::read(p[k].fd, buffer, sizeof buffer);
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) {
+        fds.close(readEnd[target]);
+        continue;
+      }
+      const std::string_view chunk(buffer, std::size_t(got));
+      if (target == 2 && o.onStderr)
+        o.onStderr(chunk);
+      else
+        (target == 1 ? r.out : r.err).append(chunk);
+    }
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  gChild = 0;
+  if (WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  return r;
 }
 
-// Counted buffer by buffer, then checked against the peak RSS of `lightlab render ambient
-// --size 4096x4096` less that of a 16x16 render (/usr/bin/time -v, 16.8 Mpixels; docs/
-// reliability.md): GL RGBA32F 50 B/px measured (68 counted), RGBA8 31 (36); the reference in
-// float 44 (.exr) and 47 (.png), in double 60 — the counts below, with a quarter more for what
-// is not counted (the fast path's tiles and bins), lie above every measurement.
-double glBytesPerPixel(bool floatBuffer) {
-  const double colour = floatBuffer ? 16.0 : 4.0;
-  // llvmpipe's render target and OSMesa's buffer (copied into on glFinish), depth/stencil (4),
-  // the read-back float Image (16), the 8-bit image (4, RGBA8 only), the writer's copy
-  // (PNG: 4 bytes; EXR: OIIO converts to its own float buffer, 16).
-  return 2 * colour + 4 + 16 + (floatBuffer ? 16.0 : 8.0);
-}
-
-double referenceBytesPerPixel(std::size_t sizeofT, bool rgba8) {
-  // Colour in T (4 channels), depth (in T), object and triangle ids (4 + 4), facing (1), the
-  // float image written (16) and its 8-bit copy (4).
-  return 1.25 * (4.0 * double(sizeofT) + double(sizeofT) + 9 + 16 + (rgba8 ? 4 : 0));
+std::string commandLine(const std::vector<std::string>& argv) {
+  std::string line;
+  for (const std::string& word : argv) {
+    if (!line.empty()) line += ' ';
+    if (!word.empty() &&
+        word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                               "0123456789-_./=,:") == std::string::npos) {
+      line += word;
+      continue;
+    }
+    line += '\'';
+    for (char ch : word) line += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    line += '\'';
+  }
+  return line;
 }
 
 }  // namespace lightlab::app

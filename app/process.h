@@ -1,10 +1,13 @@
-// What the process does about signals and memory, whatever the command: the part of a run that
-// belongs to the process, not to the libraries (lib/ neither catches signals nor exits).
+// What the process does about signals and child processes, whatever the command: the part of a
+// run that belongs to the process, not to the libraries (lib/ neither catches signals, nor
+// starts processes, nor exits). runProcess is the one place this program starts a process.
 #pragma once
 
-#include <cstddef>
-#include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 namespace lightlab::app {
 
@@ -17,23 +20,48 @@ namespace lightlab::app {
 // write over `ulimit -f` then fails with EFBIG and is reported with the file's name.
 void installSignalCleanup(int argc, char** argv);
 
-// The child process this one is waiting for (`report`'s stages), 0 for none. A terminating
-// signal caught by the handler above is passed on to it first, so that a SIGTERM sent to this
-// process alone (a CI runner, `timeout`) does not leave the child running on its own.
-void setChildProcess(int pid);
+// Where a child's stdout or stderr goes.
+enum class ChildStream {
+  Inherit,  // this process's own
+  Null,     // /dev/null
+  Capture,  // a pipe read by this process: ChildResult::out / err, or ChildOptions::onStderr
+  File,     // the file ChildOptions::outFile / errFile (created or truncated)
+  Stdout,   // stderr only: wherever stdout goes (2>&1)
+};
 
-// Bytes an operation over width × height pixels needs, at `bytesPerPixel` plus `fixedBytes`,
-// against what the process may still take: the address-space limit (RLIMIT_AS, less what is
-// mapped now) and the machine's available memory (MemAvailable + SwapFree). Empty when it
-// fits; else "WHAT needs about X GiB of memory (…); LIMIT" for an error message (exit 2).
-std::string checkMemory(const std::string& what, int width, int height, double bytesPerPixel,
-                        std::uint64_t fixedBytes = 0);
+struct ChildOptions {
+  // The program and its arguments, passed as they are: no shell, no quoting. A program name
+  // without '/' is searched in PATH.
+  std::vector<std::string> argv;
+  std::vector<std::pair<std::string, std::string>> env;  // set in the child, over this process's
+  std::string cwd;                                       // "": this process's
+  ChildStream out = ChildStream::Inherit, err = ChildStream::Inherit;
+  std::string outFile, errFile;
+  // err = Capture: called with the child's stderr as it comes, which then is not kept in
+  // ChildResult::err.
+  std::function<void(std::string_view)> onStderr;
+};
 
-// Bytes per pixel, measured or counted (docs/reliability.md, "Memory"):
-// GL: llvmpipe's colour texture + OSMesa's buffer (its copy on glFinish) + depth/stencil, the
-// read-back Image, the 8-bit copy, and the writer's conversion.
-double glBytesPerPixel(bool floatBuffer);
-// The reference: colour in T, depth, per-pixel object/triangle/facing, and the image written.
-double referenceBytesPerPixel(std::size_t sizeofT, bool rgba8);
+struct ChildResult {
+  bool started = false;
+  std::string startError;  // why it could not be started (ENOENT: the program is not there)
+  bool notFound = false;   // the program does not exist (not in PATH)
+  int exitCode = -1;       // -1: it did not exit normally
+  int signal = 0;          // the signal that ended it, 0 for none
+  std::string out, err;    // what it wrote, for ChildStream::Capture
+  bool ok() const { return started && exitCode == 0; }
+  // "exit status N" or "signal N" (or why it did not start), for messages.
+  std::string status() const;
+};
+
+// Starts the child, waits for it and returns how it ended. While it runs, a terminating signal
+// that reaches this process (installSignalCleanup's handler) is passed on to it first, so that
+// a SIGTERM sent to this process alone (a CI runner, `timeout`) does not leave the child
+// running on its own.
+ChildResult runProcess(const ChildOptions& options);
+
+// The command line as a POSIX shell would read it back (words quoted where needed): for
+// showing a command on a page, never for running one (runProcess takes argv).
+std::string commandLine(const std::vector<std::string>& argv);
 
 }  // namespace lightlab::app

@@ -62,7 +62,9 @@ struct BatchLight {
   int kind;  // LightKind
   float position[3], direction[3], halfInfinite[3], spotDirection[3], k[3];
   float cosCutoff, spotExponent, directionalSpot;
-  float ambient[2][3], diffuse[2][3], specular[2][3];  // products, front and back
+  struct Products {
+    float ambient[3], diffuse[3], specular[3];
+  } side[2];  // light × material, front and back
 };
 struct BatchSide {
   float sceneColor[3];

@@ -1,13 +1,18 @@
 // The fast path's kernels (fast_kernels.h), included by fast_kernels_avx2.cpp (under
 // `#pragma GCC target("avx2,fma")`) and fast_kernels_generic.cpp, each defining LIGHTLAB_FAST_ISA
 // (the namespace of its build). Every operation is the scalar path's, in its order: the
-// comments name the function of lighting.h, transform.h or raster.h each block mirrors.
+// comments name the function of transform.h or raster.h each block mirrors, and the lighting is
+// equation.h's own code on 8 lanes.
 // Nothing here calls glm or a standard template (see fast_kernels.h); the 8-lane type is GCC's
 // vector extension, which the baseline build lowers to SSE2.
 
 #ifndef LIGHTLAB_FAST_ISA
 #error "define LIGHTLAB_FAST_ISA (the namespace of this build) before including fast_kernels.inl"
 #endif
+
+// First included here, under the AVX2 build's target pragma (see equation.h): its templates,
+// instantiated on this build's F8Ops, carry this build's instructions.
+#include "reference/equation.h"
 
 namespace lightlab::reference::fast::LIGHTLAB_FAST_ISA {
 namespace {
@@ -209,123 +214,78 @@ void transformFloat(const VertexStage<float>& stage, const float* positions, con
 }
 
 // ---------------------------------------------------------------------------------------------
-// The lighting equation over 8 lanes (lighting.h, Lighting<float>::kernel and ::shade).
+// The lighting equation (equation.h) over 8 lanes: Lighting<float>::kernel and ::shade.
 
-struct Lanes {
-  F8 px, py, pz;  // V, dehomogenized
-  F8 nx, ny, nz;  // n, or −n for the back face
-  F8 hx, hy, hz;  // normalize(V), local viewer
+struct V8 {  // a 3-vector, 8 lanes
+  F8 x, y, z;
+};
+
+// equation.h's arithmetic, lane by lane: every operation is the scalar one (GlmOps<float>), the
+// two selections of a pow are lane masks, and powf runs only in the lanes they keep.
+struct F8Ops {
+  using S = F8;
+  using V = V8;
+  int lanes;  // lanes in use: pow runs on these only
+
+  LL_INLINE static F8 one() { return splat(1.0f); }
+  LL_INLINE static F8 zero() { return F8{}; }
+  LL_INLINE static V8 vec(const float (&c)[3]) { return V8{splat(c[0]), splat(c[1]), splat(c[2])}; }
+  LL_INLINE static F8 scalar(float c) { return splat(c); }
+  LL_INLINE static F8 dot(const V8& a, const V8& b) { return dot8(a.x, a.y, a.z, b.x, b.y, b.z); }
+  LL_INLINE static V8 sub(const V8& a, const V8& b) { return V8{a.x - b.x, a.y - b.y, a.z - b.z}; }
+  LL_INLINE static V8 neg(const V8& a) { return V8{-a.x, -a.y, -a.z}; }
+  LL_INLINE static V8 scale(const V8& v, const F8& s) { return V8{v.x * s, v.y * s, v.z * s}; }
+  LL_INLINE static V8 plusZ(const V8& v) {
+    const F8 zero{};
+    return V8{v.x + zero, v.y + zero, v.z + splat(1.0f)};
+  }
+  LL_INLINE static F8 sqrt(const F8& x) { return sqrt8(x); }
+  LL_INLINE static F8 rsqrt(const F8& x) { return splat(1.0f) / sqrt8(x); }
+  LL_INLINE static V8 normalize(const V8& v) { return scale(v, rsqrt(dot(v, v))); }
+  LL_INLINE static V8 dehomogenize(const V8& p, const F8& w) {
+    const I8 homogeneous = w != splat(1.0f);
+    const F8 wInv = splat(1.0f) / w;
+    return V8{homogeneous ? p.x * wInv : p.x, homogeneous ? p.y * wInv : p.y,
+              homogeneous ? p.z * wInv : p.z};
+  }
+  // A product splatted channel by channel, each next to its use: col0 may alias the light (GCC
+  // gives F8 float's alias set), so splatting all three first would load them apart.
+  LL_INLINE static void mad(V8& c, const F8& f, const float (&p)[3]) {
+    c.x = f * splat(p[0]) + c.x;
+    c.y = f * splat(p[1]) + c.y;
+    c.z = f * splat(p[2]) + c.z;
+  }
+  LL_INLINE static void add(V8& c, const float (&p)[3]) {
+    c.x = splat(p[0]) + c.x;
+    c.y = splat(p[1]) + c.y;
+    c.z = splat(p[2]) + c.z;
+  }
+  LL_INLINE static F8 maxZero(const F8& x) { return maxZero8(x); }
+  LL_INLINE static F8 clampUnit(const F8& x) { return clampUnit8(x); }
+  LL_INLINE F8 powIfPositive(const F8& x, const F8& base, float e) const {
+    return powWhere(x > F8{}, base, e, lanes);
+  }
+  LL_INLINE F8 powIfAtLeast(const F8& x, const F8& c, const F8& base, float e) const {
+    return powWhere(x >= c, base, e, lanes);
+  }
+};
+
+struct Lanes : equation::Point<F8Ops> {
   int lanes;
 };
-struct Sums {
-  F8 c0[3];  // col0
-  F8 c1[3];  // col1 (separate specular)
-};
-
-constexpr bool positionalKind(int k) { return isPositional(static_cast<LightKind>(k)); }
-constexpr bool spotKind(int k) { return isSpot(static_cast<LightKind>(k)); }
-constexpr bool attenuatedKind(int k) { return isAttenuated(static_cast<LightKind>(k)); }
 
 // Lighting<float>::kernel<K, LocalViewer, Specular> on 8 lanes; `spec` is col0 or col1.
-template <int K, bool LocalViewer, bool Specular>
-void lightKernel(const BatchLight& light, const BatchSide& side, int s, const Lanes& v, F8* col0,
-                 F8* spec) {
-  constexpr bool kPositional = positionalKind(K);
-  constexpr bool kSpot = spotKind(K);
-  constexpr bool kAttenuated = attenuatedKind(K);
-  constexpr bool kFactor = kSpot || kAttenuated;
-
-  F8 vpx, vpy, vpz;  // VP, unit
-  F8 distanceSquared{}, rsq{};
-  if constexpr (kPositional) {
-    const F8 dx = splat(light.position[0]) - v.px;  // VP = P − V
-    const F8 dy = splat(light.position[1]) - v.py;
-    const F8 dz = splat(light.position[2]) - v.pz;
-    distanceSquared = dot8(dx, dy, dz, dx, dy, dz);
-    rsq = splat(1.0f) / sqrt8(distanceSquared);  // rsqrt: 1/sqrt
-    vpx = dx * rsq;
-    vpy = dy * rsq;
-    vpz = dz * rsq;
-  } else {
-    vpx = splat(light.direction[0]);
-    vpy = splat(light.direction[1]);
-    vpz = splat(light.direction[2]);
-  }
-
-  F8 att{};  // att_i·spot_i
-  if constexpr (kFactor) {
-    F8 spot{};
-    if constexpr (kSpot) {
-      if constexpr (kPositional) {
-        // spotFactor: d = dotGpu(−VP, ŝ); d ≥ cos ? pow(max(d, 0), e) : 0.
-        const F8 d = dot8(-vpx, -vpy, -vpz, splat(light.spotDirection[0]),
-                          splat(light.spotDirection[1]), splat(light.spotDirection[2]));
-        const I8 inside = d >= splat(light.cosCutoff);
-        spot = powWhere(inside, maxZero8(d), light.spotExponent, v.lanes);
-      } else {
-        spot = splat(light.directionalSpot);
-      }
-    }
-    if constexpr (kAttenuated) {
-      // distanceAttenuation: 1/((k2·d² + k1·d) + k0·(rsq·d)), d = sqrt(VP·VP).
-      const F8 d = sqrt8(distanceSquared);
-      const F8 rd = rsq * d;
-      const F8 distance =
-          splat(1.0f) /
-          ((splat(light.k[2]) * distanceSquared + splat(light.k[1]) * d) + splat(light.k[0]) * rd);
-      if constexpr (kSpot)
-        att = distance * spot;
-      else
-        att = distance;
-    } else {
-      att = spot;
-    }
-  }
-
-  const F8 nDotVP = dot8(v.nx, v.ny, v.nz, vpx, vpy, vpz);
-  F8 diffuse = maxZero8(nDotVP);
-  const float* ambient = light.ambient[s];
-  const float* diffuseProduct = light.diffuse[s];
-  if constexpr (kFactor) {
-    diffuse = diffuse * att;
-    for (int c = 0; c < 3; ++c) col0[c] = att * splat(ambient[c]) + col0[c];  // mad
-  } else {
-    for (int c = 0; c < 3; ++c) col0[c] = splat(ambient[c]) + col0[c];  // add
-  }
-  for (int c = 0; c < 3; ++c) col0[c] = diffuse * splat(diffuseProduct[c]) + col0[c];
-
-  if constexpr (Specular) {
-    F8 hx, hy, hz;  // ĥ
-    if constexpr (LocalViewer) {
-      const F8 ux = vpx - v.hx, uy = vpy - v.hy, uz = vpz - v.hz;  // VP − normalize(V)
-      const F8 r = splat(1.0f) / sqrt8(dot8(ux, uy, uz, ux, uy, uz));
-      hx = ux * r;
-      hy = uy * r;
-      hz = uz * r;
-    } else if constexpr (kPositional) {
-      const F8 zero{};
-      const F8 ux = vpx + zero, uy = vpy + zero, uz = vpz + splat(1.0f);  // VP + (0, 0, 1)
-      const F8 r = splat(1.0f) / sqrt8(dot8(ux, uy, uz, ux, uy, uz));
-      hx = ux * r;
-      hy = uy * r;
-      hz = uz * r;
-    } else {
-      hx = splat(light.halfInfinite[0]);
-      hy = splat(light.halfInfinite[1]);
-      hz = splat(light.halfInfinite[2]);
-    }
-    // f_i·(n ⊙ ĥ)^s: ifPositive(n·VP, pow(max(n·ĥ, 0), s)).
-    const I8 lit = nDotVP > F8{};
-    F8 power = powWhere(lit, maxZero8(dot8(v.nx, v.ny, v.nz, hx, hy, hz)), side.shininess, v.lanes);
-    if constexpr (kFactor) power = power * att;
-    const float* specularProduct = light.specular[s];
-    for (int c = 0; c < 3; ++c) spec[c] = power * splat(specularProduct[c]) + spec[c];
-  }
+template <LightKind K, bool LocalViewer, bool Specular>
+void lightKernel(const BatchLight& light, const BatchSide& side, int s, const Lanes& v, V8& col0,
+                 V8& spec) {
+  equation::lightTerm(F8Ops{v.lanes}, equation::FixedKind<K>{},
+                      equation::FixedSwitches<LocalViewer, Specular>{}, equation::GlLaws{}, light,
+                      s, v, side.shininess, col0, spec);
 }
 
-using LightKernel = void (*)(const BatchLight&, const BatchSide&, int, const Lanes&, F8*, F8*);
+using LightKernel = void (*)(const BatchLight&, const BatchSide&, int, const Lanes&, V8&, V8&);
 
-template <int K>
+template <LightKind K>
 LightKernel pickFlags(bool localViewer, bool specular) {
   if (!specular) return &lightKernel<K, false, false>;
   return localViewer ? &lightKernel<K, true, true> : &lightKernel<K, false, true>;
@@ -334,23 +294,23 @@ LightKernel pickFlags(bool localViewer, bool specular) {
 LightKernel pickKernel(int kind, bool localViewer, bool specular) {
   switch (static_cast<LightKind>(kind)) {
     case LightKind::Directional:
-      return pickFlags<int(LightKind::Directional)>(localViewer, specular);
+      return pickFlags<LightKind::Directional>(localViewer, specular);
     case LightKind::DirectionalSpot:
-      return pickFlags<int(LightKind::DirectionalSpot)>(localViewer, specular);
+      return pickFlags<LightKind::DirectionalSpot>(localViewer, specular);
     case LightKind::Positional:
-      return pickFlags<int(LightKind::Positional)>(localViewer, specular);
+      return pickFlags<LightKind::Positional>(localViewer, specular);
     case LightKind::PositionalAttenuated:
-      return pickFlags<int(LightKind::PositionalAttenuated)>(localViewer, specular);
+      return pickFlags<LightKind::PositionalAttenuated>(localViewer, specular);
     case LightKind::PositionalSpot:
-      return pickFlags<int(LightKind::PositionalSpot)>(localViewer, specular);
+      return pickFlags<LightKind::PositionalSpot>(localViewer, specular);
     case LightKind::PositionalSpotAttenuated:
-      return pickFlags<int(LightKind::PositionalSpotAttenuated)>(localViewer, specular);
+      return pickFlags<LightKind::PositionalSpotAttenuated>(localViewer, specular);
   }
-  return &lightKernel<int(LightKind::Directional), false, false>;
+  return &lightKernel<LightKind::Directional, false, false>;
 }
 
-// Lighting<float>::shade over a block: vertex() (side, dehomogenized V, ±n, normalize(V)),
-// the kernels light by light, finish() (clamp, alpha, secondary).
+// Lighting<float>::shade over a block: the point (side, dehomogenized V, ±n, normalize(V)), the
+// kernels light by light, the clamp, alpha and secondary.
 void lightBlock(const BatchEquation& eq, const EyeBlock<float>& eye, bool backFace, float* out,
                 int stride) {
   const int s = eq.twoSide && backFace ? 1 : 0;
@@ -359,43 +319,25 @@ void lightBlock(const BatchEquation& eq, const EyeBlock<float>& eye, bool backFa
   for (int i = 0; i < eq.count; ++i)
     kernels[i] = pickKernel(eq.lights[i].kind, eq.localViewer, eq.specular);
   for (int b = 0; b < eye.count; b += 8) {
-    Lanes v;
-    v.lanes = eye.count - b < 8 ? eye.count - b : 8;
-    F8 px = load8(eye.px + b), py = load8(eye.py + b), pz = load8(eye.pz + b);
-    const F8 pw = load8(eye.pw + b);
-    // V as a point: scaled by 1/w where w != 1 (Lighting::vertex).
-    const I8 homogeneous = pw != splat(1.0f);
-    const F8 wInv = splat(1.0f) / pw;
-    px = homogeneous ? px * wInv : px;
-    py = homogeneous ? py * wInv : py;
-    pz = homogeneous ? pz * wInv : pz;
-    v.px = px;
-    v.py = py;
-    v.pz = pz;
-    v.nx = load8(eye.nx + b);
-    v.ny = load8(eye.ny + b);
-    v.nz = load8(eye.nz + b);
-    if (s == 1) {
-      v.nx = -v.nx;
-      v.ny = -v.ny;
-      v.nz = -v.nz;
-    }
-    if (eq.localViewer) {  // normalizeGpu(V)
-      const F8 r = splat(1.0f) / sqrt8(dot8(px, py, pz, px, py, pz));
-      v.hx = px * r;
-      v.hy = py * r;
-      v.hz = pz * r;
-    }
-    Sums sums;
-    for (int c = 0; c < 3; ++c) {
-      sums.c0[c] = splat(side.sceneColor[c]);
-      sums.c1[c] = F8{};
-    }
-    F8* spec = eq.separateSpecular ? sums.c1 : sums.c0;
-    for (int i = 0; i < eq.count; ++i) kernels[i](eq.lights[i], side, s, v, sums.c0, spec);
-    F8 r[4], g[4];
-    for (int c = 0; c < 3; ++c) r[c] = clampUnit8(sums.c0[c]);
-    for (int c = 0; c < 3; ++c) g[c] = clampUnit8(sums.c1[c]);
+    const F8Ops ops{eye.count - b < 8 ? eye.count - b : 8};
+    const V8 position{load8(eye.px + b), load8(eye.py + b), load8(eye.pz + b)};
+    const V8 normal{load8(eye.nx + b), load8(eye.ny + b), load8(eye.nz + b)};
+    Lanes v = equation::point<F8Ops, Lanes>(ops, position, load8(eye.pw + b), normal, s == 1,
+                                            eq.localViewer);
+    v.lanes = ops.lanes;
+    const equation::Sums<F8Ops> sums =
+        equation::sum(ops, ops.vec(side.sceneColor), eq.separateSpecular, eq.count,
+                      [&](int i, V8& col0, V8& spec)
+                          LL_INLINE_LAMBDA { kernels[i](eq.lights[i], side, s, v, col0, spec); });
+    const V8 primary = equation::clamp(ops, sums.col0);
+    const V8 secondary = equation::clamp(ops, sums.col1);
+    F8 r[4], g[4];  // as arrays: GCC writes the lanes out as it did before the equation moved
+    r[0] = primary.x;
+    r[1] = primary.y;
+    r[2] = primary.z;
+    g[0] = secondary.x;
+    g[1] = secondary.y;
+    g[2] = secondary.z;
     for (int l = 0; l < v.lanes; ++l) {
       float* o = out + std::ptrdiff_t(b + l) * stride;
       o[0] = r[0][l];

@@ -1,7 +1,6 @@
 // The fast path's kernels for baseline x86-64 (fast_kernels.h): the same source as the AVX2
 // build, the 8-lane vectors lowered to SSE2 and fused multiply-adds to libm's fmaf. Same bits.
 #include "reference/fast_kernels.h"
-#include "reference/lighting.h"
 
 #include <immintrin.h>
 

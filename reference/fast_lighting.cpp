@@ -37,9 +37,9 @@ fast::BatchEquation batchEquation(const Lighting<float>& lighting) {
     l.spotExponent = c.spotExponent;
     l.directionalSpot = c.directionalSpot;
     for (int s = 0; s < 2; ++s) {
-      copy3(l.ambient[s], c.side[std::size_t(s)].ambient);
-      copy3(l.diffuse[s], c.side[std::size_t(s)].diffuse);
-      copy3(l.specular[s], c.side[std::size_t(s)].specular);
+      copy3(l.side[s].ambient, c.side[std::size_t(s)].ambient);
+      copy3(l.side[s].diffuse, c.side[std::size_t(s)].diffuse);
+      copy3(l.side[s].specular, c.side[std::size_t(s)].specular);
     }
   }
   return e;

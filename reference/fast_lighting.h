@@ -1,8 +1,9 @@
 // The lighting equation of Lighting<float> over structure-of-arrays batches: the same compiled
-// constants (light × material products, CPU-side vectors), each light's kernel specialized at
-// compile time on its kind and the key's switches (lighting.h, "Specialized on the key"), run on
-// 8 points at a time. Bit-identical to Lighting<float>::shade (tests/unit/reference_fast_test.cpp):
-// every lane performs the scalar operations in their order, and pow is glibc's powf per lane.
+// constants (light × material products, CPU-side vectors) and the same code, equation.h's term
+// specialized at compile time on each light's kind and the key's switches (lighting.h,
+// "Specialized on the key"), run on 8 points at a time. Bit-identical to Lighting<float>::shade
+// (tests/unit/reference_fast_test.cpp): every lane performs the scalar operations in their order,
+// and pow is glibc's powf per lane.
 #pragma once
 
 #include "reference/fast_kernels.h"

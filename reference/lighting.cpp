@@ -1,4 +1,5 @@
-// Explicit instantiations: the equation compiles once here for the scalars lightlab uses.
+// Explicit instantiations: the equation compiles once here for the plain scalars (the bounds
+// compile in bound.cpp and quad.cpp).
 #include "reference/lighting.h"
 
 namespace lightlab::reference {
@@ -6,6 +7,5 @@ namespace lightlab::reference {
 template class Lighting<float>;
 template class Lighting<double>;
 template class Lighting<long double>;
-template class Lighting<Bounded<FloatRounding>>;
 
 }  // namespace lightlab::reference

@@ -17,10 +17,7 @@ float spotCosCutoff<float>(float cutoffDegrees) {
 
 long double spotCosCutoffLongDouble(float cutoffDegrees) {
   constexpr long double kPi = 3.141592653589793238462643383279502884L;
-  if (cutoffDegrees == 90.0f) return 0.0L;  // cos(90°) = 0 exactly (§2.14.1 spot test)
-  long double c = std::cos(static_cast<long double>(cutoffDegrees) * kPi / 180.0L);
-  if (cutoffDegrees <= 90.0f && c < 0.0L) c = 0.0L;
-  return c;
+  return exactSpotCosCutoff(cutoffDegrees, kPi, [](long double x) { return std::cos(x); });
 }
 
 glm::vec4 transformPointLikeMesa(const glm::mat4& m, const glm::vec4& p) {
@@ -61,6 +58,35 @@ LightEye<float> lightToEye(const scene::Light& light, const glm::mat4& eyeFromLi
   l.spotCosCutoff = spotCosCutoff<float>(light.spotCutoff);
   l.attenuation = light.attenuation;
   return l;
+}
+
+namespace {
+MaterialT<float> materialOf(const scene::Material& m) {
+  MaterialT<float> r;
+  r.ambient = m.ambient;
+  r.diffuse = m.diffuse;
+  r.specular = m.specular;
+  r.emission = m.emission;
+  r.shininess = m.shininess;
+  return r;
+}
+}  // namespace
+
+LightingSetup<float> makeFloatSetup(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                                    std::size_t objectIndex) {
+  LightingSetup<float> s;
+  s.key = scene.key(objectIndex);
+  const glm::mat4 identity(1.0f);
+  for (int index : enabledLights(scene, objectIndex)) {
+    const scene::Light& light = scene.lights[static_cast<std::size_t>(index)];
+    const glm::mat4& m = light.space == scene::LightSpace::World ? prepared.eyeFromWorld : identity;
+    s.lights.push_back(lightToEye(light, m));
+  }
+  const scene::Object& object = scene.objects.at(objectIndex);
+  s.front = materialOf(object.front);
+  s.back = materialOf(object.back.value_or(object.front));
+  s.sceneAmbient = scene.model.ambient;
+  return s;
 }
 
 std::vector<int> enabledLights(const scene::Scene& scene, std::size_t objectIndex) {

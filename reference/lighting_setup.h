@@ -56,6 +56,16 @@ T spotCosCutoff(float cutoffDegrees);
 template <>
 float spotCosCutoff<float>(float cutoffDegrees);
 long double spotCosCutoffLongDouble(float cutoffDegrees);
+// The wider T's rule, written once for long double (lighting_setup.cpp) and __float128
+// (quad.cpp): the cosine of the angle in T, exactly 0 at 90° (cos ≥ 0 on [0°, 90°]; the clamp
+// only removes the rounding of cos(90°)).
+template <class T, class Cos>
+T exactSpotCosCutoff(float cutoffDegrees, T pi, Cos cos) {
+  if (cutoffDegrees == 90.0f) return T(0);  // cos(90°) = 0 exactly (§2.14.1 spot test)
+  T c = cos(T(cutoffDegrees) * pi / T(180));
+  if (cutoffDegrees <= 90.0f && c < T(0)) c = T(0);
+  return c;
+}
 template <class T>
 T spotCosCutoff(float cutoffDegrees) {
   return static_cast<T>(spotCosCutoffLongDouble(cutoffDegrees));
@@ -73,74 +83,119 @@ LightEye<float> lightToEye(const scene::Light& light, const glm::mat4& eyeFromLi
 // The GL light indices on while object `objectIndex` is drawn, ascending (GL's order).
 std::vector<int> enabledLights(const scene::Scene& scene, std::size_t objectIndex);
 
-// The per-light key bits exactly as Mesa's make_state_key derives them from the stored state:
-// positional iff w != 0, spot iff cutoff != 180, attenuated iff positional and k != (1, 0, 0).
+// The per-light key bits of one eye-space light, by the scene's one rule (scene::lightKey).
+// makeSetup takes the key from Scene::key; this serves setups built by hand (refreshKey) and
+// the generic path's run-time decision from the values.
 template <class T>
 scene::LightKey lightKeyOf(const LightEye<T>& light) {
-  scene::LightKey k;
-  k.enabled = true;
-  k.positional = light.position.w != T(0);
-  k.spot = light.spotCutoff != T(180);
-  k.attenuated = k.positional && (light.attenuation.x != T(1) || light.attenuation.y != T(0) ||
-                                  light.attenuation.z != T(0));
-  return k;
+  return scene::lightKey(light.position.w, light.spotCutoff, light.attenuation);
 }
 
-// For setups built by hand (tests, probes): rewrites key.lights and key.lightCount from
-// setup.lights (entries 0…n−1) and key.specular from the products the setup can form; keeps
-// localViewer, twoSide, separateSpecular, normalize, rescale.
+// For setups built by hand (tests, probes), which have no scene to take the key from: rewrites
+// key.lights and key.lightCount from setup.lights (entries 0…n−1, scene::lightKey) and
+// key.specular from the products the setup can form, as Scene::key does; keeps localViewer,
+// twoSide, separateSpecular, normalize, rescale.
 template <class T>
 void refreshKey(LightingSetup<T>& setup);
 
+// The one conversion of a setup, value by value: every scalar of `first` (each light's, each
+// material's, the scene ambient), with the scalar in the same place of each of `more`, becomes
+// perValue(first's, more's...) of type To. The key is first's; `more` must describe the same
+// scene (same key, same number of lights: more's lights are read with at()). A value-by-value
+// map knows nothing of what a value means: a constant that the target forms differently (cos of
+// the cutoff) is set again by the caller.
+template <class To, class F, class From, class... More>
+LightingSetup<To> convertSetup(F&& perValue, const LightingSetup<From>& first,
+                               const LightingSetup<More>&... more);
+
+// The setup GL holds (every value a float) widened exactly to T; cos(cutoff) is recomputed in T
+// (spotCosCutoff<T>), the one constant the float path forms differently (Mesa's cosf).
+template <class T>
+LightingSetup<T> widenSetup(const LightingSetup<float>& f);
+template <class T>
+LightEye<T> convertLight(const LightEye<float>& f);  // one light, as widenSetup widens it
+
+// The setup of one object in float, as GL holds it: lights transformed to eye space exactly as
+// GL does at glLightfv time (position by the modelview current then — identity for space = eye,
+// eyeFromWorld for space = world — in float, as Mesa does; spot direction by the upper 3×3),
+// the object's enabled lights only, its materials (back = front unless given), the key of
+// scene.key(objectIndex).
+LightingSetup<float> makeFloatSetup(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                                    std::size_t objectIndex);
+
+// makeFloatSetup widened to T: every value is the float GL holds, converted to T exactly.
+template <class T>
+LightingSetup<T> makeSetup(const scene::Scene& scene, const scene::PreparedScene& prepared,
+                           std::size_t objectIndex) {
+  return widenSetup<T>(makeFloatSetup(scene, prepared, objectIndex));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Implementation.
+
+namespace setup_detail {
+template <class To, int N, class F, class... From>
+glm::vec<N, To> each(F& f, const glm::vec<N, From>&... v) {
+  glm::vec<N, To> r;
+  for (int i = 0; i < N; ++i) r[i] = f(v[i]...);
+  return r;
+}
+template <class To, class F, class... From>
+LightEye<To> light(F& f, const LightEye<From>&... l) {
+  LightEye<To> r;
+  r.position = each<To>(f, l.position...);
+  r.spotDirection = each<To>(f, l.spotDirection...);
+  r.ambient = each<To>(f, l.ambient...);
+  r.diffuse = each<To>(f, l.diffuse...);
+  r.specular = each<To>(f, l.specular...);
+  r.spotExponent = f(l.spotExponent...);
+  r.spotCutoff = f(l.spotCutoff...);
+  r.spotCosCutoff = f(l.spotCosCutoff...);
+  r.attenuation = each<To>(f, l.attenuation...);
+  return r;
+}
+template <class To, class F, class... From>
+MaterialT<To> material(F& f, const MaterialT<From>&... m) {
+  MaterialT<To> r;
+  r.ambient = each<To>(f, m.ambient...);
+  r.diffuse = each<To>(f, m.diffuse...);
+  r.specular = each<To>(f, m.specular...);
+  r.emission = each<To>(f, m.emission...);
+  r.shininess = f(m.shininess...);
+  return r;
+}
+template <class T>
+struct Widen {
+  T operator()(float x) const { return T(x); }
+};
+}  // namespace setup_detail
+
+template <class To, class F, class From, class... More>
+LightingSetup<To> convertSetup(F&& perValue, const LightingSetup<From>& first,
+                               const LightingSetup<More>&... more) {
+  LightingSetup<To> s;
+  s.key = first.key;
+  for (std::size_t i = 0; i < first.lights.size(); ++i)
+    s.lights.push_back(setup_detail::light<To>(perValue, first.lights[i], more.lights.at(i)...));
+  s.front = setup_detail::material<To>(perValue, first.front, more.front...);
+  s.back = setup_detail::material<To>(perValue, first.back, more.back...);
+  s.sceneAmbient = setup_detail::each<To>(perValue, first.sceneAmbient, more.sceneAmbient...);
+  return s;
+}
+
 template <class T>
 LightEye<T> convertLight(const LightEye<float>& f) {
-  LightEye<T> l;
-  l.position = glm::vec<4, T>(T(f.position.x), T(f.position.y), T(f.position.z), T(f.position.w));
-  l.spotDirection =
-      glm::vec<3, T>(T(f.spotDirection.x), T(f.spotDirection.y), T(f.spotDirection.z));
-  l.ambient = glm::vec<4, T>(T(f.ambient.x), T(f.ambient.y), T(f.ambient.z), T(f.ambient.w));
-  l.diffuse = glm::vec<4, T>(T(f.diffuse.x), T(f.diffuse.y), T(f.diffuse.z), T(f.diffuse.w));
-  l.specular = glm::vec<4, T>(T(f.specular.x), T(f.specular.y), T(f.specular.z), T(f.specular.w));
-  l.spotExponent = T(f.spotExponent);
-  l.spotCutoff = T(f.spotCutoff);
+  setup_detail::Widen<T> widen;
+  LightEye<T> l = setup_detail::light<T>(widen, f);
   l.spotCosCutoff = spotCosCutoff<T>(f.spotCutoff);
-  l.attenuation = glm::vec<3, T>(T(f.attenuation.x), T(f.attenuation.y), T(f.attenuation.z));
   return l;
 }
 
 template <class T>
-MaterialT<T> convertMaterial(const scene::Material& m) {
-  auto v4 = [](const glm::vec4& c) { return glm::vec<4, T>(T(c.x), T(c.y), T(c.z), T(c.w)); };
-  MaterialT<T> r;
-  r.ambient = v4(m.ambient);
-  r.diffuse = v4(m.diffuse);
-  r.specular = v4(m.specular);
-  r.emission = v4(m.emission);
-  r.shininess = T(m.shininess);
-  return r;
-}
-
-// Builds the setup for one object: lights transformed to eye space exactly as GL does at
-// glLightfv time (position by the modelview current then — identity for space = eye,
-// eyeFromWorld for space = world — in float, as Mesa does; spot direction by the upper 3×3),
-// the object's enabled lights only, its materials (back = front unless given), the key of
-// scene.key(objectIndex). Every value is the float GL holds, converted to T exactly.
-template <class T>
-LightingSetup<T> makeSetup(const scene::Scene& scene, const scene::PreparedScene& prepared,
-                           std::size_t objectIndex) {
-  LightingSetup<T> s;
-  s.key = scene.key(objectIndex);
-  const glm::mat4 identity(1.0f);
-  for (int index : enabledLights(scene, objectIndex)) {
-    const scene::Light& light = scene.lights[static_cast<std::size_t>(index)];
-    const glm::mat4& m = light.space == scene::LightSpace::World ? prepared.eyeFromWorld : identity;
-    s.lights.push_back(convertLight<T>(lightToEye(light, m)));
-  }
-  const scene::Object& object = scene.objects.at(objectIndex);
-  s.front = convertMaterial<T>(object.front);
-  s.back = convertMaterial<T>(object.back.value_or(object.front));
-  const glm::vec4& a = scene.model.ambient;
-  s.sceneAmbient = glm::vec<4, T>(T(a.x), T(a.y), T(a.z), T(a.w));
+LightingSetup<T> widenSetup(const LightingSetup<float>& f) {
+  LightingSetup<T> s = convertSetup<T>(setup_detail::Widen<T>{}, f);
+  for (std::size_t i = 0; i < s.lights.size(); ++i)
+    s.lights[i].spotCosCutoff = spotCosCutoff<T>(f.lights[i].spotCutoff);
   return s;
 }
 

@@ -6,10 +6,11 @@
 //             c3·d²), 1) and 1/(d0 + d) with d0 the distance to the observer (7.2);
 //   spot      GL's spot factor, and Warn's directed source cos^c γ (7.4), which is the same
 //             factor: GL's spot exponent is Warn's concentration c.
-// Everything else is GL's equation, evaluated in the order lighting.h evaluates it (Mesa's),
-// so that with GL's models (blinn, gl, gl or warn) ModelLighting gives lighting.h's result bit
-// for bit (tests/unit/reference_models_test.cpp). Phong shading is the renderer's
-// (shade = "phong": the interpolated normal, renormalized, lit per pixel).
+// Everything else is GL's equation: equation.h's one term with these laws in place of GL's
+// (LectureLaws), on Lighting<T>'s compiled constants, so that with GL's models (blinn, gl, gl or
+// warn) ModelLighting gives lighting.h's result bit for bit
+// (tests/unit/reference_models_test.cpp). Phong shading is the renderer's (shade = "phong": the
+// interpolated normal, renormalized, lit per pixel).
 #pragma once
 
 #include "reference/lighting.h"
@@ -142,15 +143,71 @@ T observer(T observerDistance, T distance) {
 // Warn (1983): a point source with an axis ŝ whose intensity toward the point is Ip·cos^c γ,
 // γ the angle between ŝ and the direction from the source to the point (−L), c the
 // concentration; a cone (cutoff) limits it. GL's spot factor (§2.14.1 p. 63) is this formula:
-// (−VP ⊙ ŝ)^e inside the cutoff, e = c; the operations here are lighting.h's spotFactor's, so
-// the two agree bit for bit.
-template <class T>
-T warn(const V3<T>& l, const V3<T>& axisUnit, T concentration, bool cone, T cosCutoff) {
-  using Ops = ScalarOps<T>;
-  const T cosGamma = lighting_detail::dotGpu(lighting_detail::neg(l), axisUnit);
-  const T falloff = Ops::pow(Ops::maxZero(cosGamma), concentration);
-  return cone ? Ops::ifAtLeast(cosGamma, cosCutoff, falloff) : falloff;
+// (−VP ⊙ ŝ)^e inside the cutoff, e = c. With a cone it is equation.h's spotFactor itself (the
+// light's ŝ, e and cos(cutoff)); without one (cutoff 180, no spot in GL) the falloff alone,
+// by the same operations.
+template <class T, class Light>
+T warn(const V3<T>& l, const Light& light, bool cone) {
+  const GlmOps<T> ops;
+  if (cone) return equation::spotFactor(ops, l, light);
+  return ops.pow(ops.maxZero(ops.dot(ops.neg(l), light.spotDirection)), light.spotExponent);
 }
+
+// --- The laws, in equation.h's term ---------------------------------------------------------
+
+// Where the light or the object chooses one of the lecture's laws, it replaces GL's (GlLaws) in
+// equation.h's term: Warn's spot factor, a distance factor above, Phong's or Torrance–Sparrow's
+// specular term. `v` is a Point with toEye (V̂: (0, 0, 1), or −normalize(V) for a local viewer)
+// and observerDistance (d0 = ‖V‖).
+template <class T>
+struct LectureLaws {
+  using Ops = GlmOps<T>;
+  scene::SpotModel spotModel = scene::SpotModel::GL;
+  scene::AttenuationModel distanceModel = scene::AttenuationModel::GL;
+  scene::SpecularModel specularModel = scene::SpecularModel::Blinn;
+  T roughness{}, refractiveIndex{};
+
+  template <class Kind, class Light, class P>
+  equation::Factor<T> spot(const Ops& ops, const Kind& kind, const Light& light, const P& v,
+                           const V3<T>& vp) const {
+    if (spotModel != scene::SpotModel::Warn) return equation::GlLaws::spot(ops, kind, light, v, vp);
+    return {warn(vp, light, kind.spot), true};
+  }
+  template <class Kind, class Light, class P>
+  equation::Factor<T> distance(const Ops& ops, const Kind& kind, const Light& light, const P& v,
+                               const T& distanceSquared, const T& rsq) const {
+    switch (distanceModel) {
+      case scene::AttenuationModel::GL:
+        break;
+      case scene::AttenuationModel::InverseSquare:
+        return {inverseSquare(distanceSquared), true};
+      case scene::AttenuationModel::Clamped:
+        return {clamped(light.k, ops.sqrt(distanceSquared), distanceSquared), true};
+      case scene::AttenuationModel::Observer:
+        return {observer(v.observerDistance, ops.sqrt(distanceSquared)), true};
+    }
+    return equation::GlLaws::distance(ops, kind, light, v, distanceSquared, rsq);
+  }
+  // The term, then f_i: no specular where N·L ≤ 0 (§2.14.1).
+  template <class Kind, class Light, class P>
+  equation::Specular<T> specular(const Ops& ops, const Kind& kind, bool localViewer,
+                                 const Light& light, const P& v, const V3<T>& vp, const T& nDotVP,
+                                 const T& shininess) const {
+    T term(T(0));
+    switch (specularModel) {
+      case scene::SpecularModel::Blinn:  // ĥ as GL forms it
+        term = blinn(equation::nDotHalf(ops, kind, localViewer, light, v, vp), shininess);
+        break;
+      case scene::SpecularModel::Phong:
+        term = phong(ops.dot(reflect(v.normal, vp), v.toEye), shininess);
+        break;
+      case scene::SpecularModel::TorranceSparrow:
+        term = torranceSparrow(v.normal, vp, v.toEye, roughness, refractiveIndex);
+        break;
+    }
+    return {T(0), term, ops.ifPositive(nDotVP, term)};
+  }
+};
 
 }  // namespace models
 
@@ -212,27 +269,37 @@ class ModelLighting {
 
  private:
   using V3 = lighting_detail::V3<T>;
-  struct Light {
-    bool positional = false, spot = false, attenuated = false;  // as lightKeyOf
-    scene::AttenuationModel attenuationModel = scene::AttenuationModel::GL;
-    scene::SpotModel spotModel = scene::SpotModel::GL;
-    V3 position, direction, halfInfinite, spotDirection, k;
-    T cosCutoff{}, spotExponent{};
-    std::array<V3, 2> ambient, diffuse, specular;  // light × material, front and back
-    std::array<bool, 2> hasSpecular{};
+  using Ops = GlmOps<T>;
+  struct Point : equation::Point<Ops> {
+    V3 toEye;              // V̂
+    T observerDistance{};  // d0 = ‖V‖, where a light uses it
   };
-  struct Side {
-    V3 sceneColor;
-    T alpha{}, shininess{};
+  // The specular term where the light's specular product on this side is non-zero (otherwise
+  // it is recorded as 0).
+  struct Switches {
+    bool localViewer = false;
+    template <class Light>
+    static bool computesSpecular(const Light& light, int side) {
+      return light.hasSpecular[static_cast<std::size_t>(side)];
+    }
+    template <class Light>
+    static bool addsSpecular(const Light&, int) {
+      return true;
+    }
   };
+  struct Models {
+    scene::AttenuationModel attenuation = scene::AttenuationModel::GL;
+    scene::SpotModel spot = scene::SpotModel::GL;
+  };
+  static const LightingSetup<T>& checked(const ModelSetup<T>& setup);
   LitColor<T> evaluate(const glm::vec<4, T>& eyePos, const glm::vec<3, T>& eyeNormal, bool backFace,
                        std::vector<ModelLightTerms<T>>* record) const;
 
-  scene::LightingKey key_;
+  Lighting<T> gl_;  // GL's compiled constants: the products, the lights' vectors, the sides
+  std::vector<Models> models_;  // per light, as gl_'s lights
   scene::SpecularModel specular_ = scene::SpecularModel::Blinn;
   T roughness_{}, refractiveIndex_{};
-  std::vector<Light> lights_;
-  std::array<Side, 2> sides_{};
+  bool observer_ = false;  // some light's distance is the observer's
 };
 
 // Whether object `objectIndex` (or any object) uses a model other than GL's equation: a
@@ -256,13 +323,7 @@ RenderOutput<T> renderScene(const scene::Scene& scene, const scene::PreparedScen
 // Implementation.
 
 template <class T>
-ModelLighting<T>::ModelLighting(const ModelSetup<T>& setup)
-    : key_(setup.lighting.key),
-      specular_(setup.specular),
-      roughness_(setup.roughness),
-      refractiveIndex_(setup.refractiveIndex) {
-  using namespace lighting_detail;
-  using Ops = ScalarOps<T>;
+const LightingSetup<T>& ModelLighting<T>::checked(const ModelSetup<T>& setup) {
   const LightingSetup<T>& s = setup.lighting;
   if (s.lights.size() > scene::kMaxLights)
     throw std::invalid_argument("models: more than 8 lights");
@@ -270,50 +331,22 @@ ModelLighting<T>::ModelLighting(const ModelSetup<T>& setup)
     throw std::invalid_argument("models: " + std::to_string(setup.attenuation.size()) +
                                 " attenuation models for " + std::to_string(s.lights.size()) +
                                 " lights");
-  for (int side = 0; side < 2; ++side) {
-    const MaterialT<T>& m = side == 0 ? s.front : s.back;
-    Side& out = sides_[static_cast<std::size_t>(side)];
-    // a_cs·a_cm + e_cm, in lighting.h's order (STATE_LIGHTMODEL_SCENECOLOR).
-    const V3 ambient = mul(rgb(s.sceneAmbient), rgb(m.ambient));
-    const V3 emission = rgb(m.emission);
-    out.sceneColor = V3(ambient.x + emission.x, ambient.y + emission.y, ambient.z + emission.z);
-    out.alpha = Ops::clampUnit(m.diffuse.w);  // A = alpha of d_cm (§2.14.1, p. 63)
-    out.shininess = m.shininess;
-  }
-  for (std::size_t i = 0; i < s.lights.size(); ++i) {
-    const LightEye<T>& l = s.lights[i];
-    Light c;
-    const scene::LightKey kind = lightKeyOf(l);
-    c.positional = kind.positional;
-    c.spot = kind.spot;
-    c.attenuated = kind.attenuated;
-    c.attenuationModel = setup.attenuation[i];
-    c.spotModel = setup.spot[i];
-    if (!c.positional && c.attenuationModel != scene::AttenuationModel::GL)
+  for (std::size_t i = 0; i < s.lights.size(); ++i)
+    if (!lightKeyOf(s.lights[i]).positional && setup.attenuation[i] != scene::AttenuationModel::GL)
       throw std::invalid_argument("models: light " + std::to_string(i) +
                                   " is directional: it has no distance to attenuate by");
-    const V3 p = rgb(l.position);
-    if (c.positional) {
-      c.position = scale(p, T(1) / l.position.w);  // light.c: 1/w, then multiply
-    } else {
-      c.direction = normalizeCpu(p);
-      c.halfInfinite =
-          normalizeCpu(V3(c.direction.x + T(0), c.direction.y + T(0), c.direction.z + T(1)));
-    }
-    c.spotDirection = normalizeCpu(l.spotDirection);  // ŝ (_NormSpotDirection)
-    c.cosCutoff = l.spotCosCutoff;
-    c.spotExponent = l.spotExponent;
-    c.k = l.attenuation;
-    for (int side = 0; side < 2; ++side) {
-      const MaterialT<T>& m = side == 0 ? s.front : s.back;
-      const auto j = static_cast<std::size_t>(side);
-      c.ambient[j] = mul(rgb(l.ambient), rgb(m.ambient));  // STATE_LIGHTPROD
-      c.diffuse[j] = mul(rgb(l.diffuse), rgb(m.diffuse));
-      c.specular[j] = mul(rgb(l.specular), rgb(m.specular));
-      c.hasSpecular[j] =
-          c.specular[j].x != T(0) || c.specular[j].y != T(0) || c.specular[j].z != T(0);
-    }
-    lights_.push_back(c);
+  return s;
+}
+
+template <class T>
+ModelLighting<T>::ModelLighting(const ModelSetup<T>& setup)
+    : gl_(checked(setup)),
+      specular_(setup.specular),
+      roughness_(setup.roughness),
+      refractiveIndex_(setup.refractiveIndex) {
+  for (std::size_t i = 0; i < setup.attenuation.size(); ++i) {
+    models_.push_back({setup.attenuation[i], setup.spot[i]});
+    observer_ = observer_ || setup.attenuation[i] == scene::AttenuationModel::Observer;
   }
 }
 
@@ -321,115 +354,48 @@ template <class T>
 LitColor<T> ModelLighting<T>::evaluate(const glm::vec<4, T>& eyePos,
                                        const glm::vec<3, T>& eyeNormal, bool backFace,
                                        std::vector<ModelLightTerms<T>>* record) const {
-  using namespace lighting_detail;
-  using Ops = ScalarOps<T>;
-  using scene::AttenuationModel;
-  using scene::SpecularModel;
-  const int side = key_.twoSide && backFace ? 1 : 0;  // two-sided: back material and −n
-  V3 v(eyePos.x, eyePos.y, eyePos.z);
-  if (eyePos.w != T(1)) v = scale(v, T(1) / eyePos.w);  // V as a point
-  const V3 n = side == 1 ? neg(eyeNormal) : eyeNormal;
-  const Side& material = sides_[static_cast<std::size_t>(side)];
-
+  using lighting_detail::scale;
+  const Ops ops;
+  const scene::LightingKey& key = gl_.key();
+  const int s = key.twoSide && backFace ? 1 : 0;  // two-sided: back material and −n
+  Point v =
+      equation::point<Ops, Point>(ops, V3(eyePos), eyePos.w, eyeNormal, s == 1, key.localViewer);
   // The unit vector to the eye: (0, 0, 1) for GL's infinite viewer, −normalize(V) for a local
   // one (§2.14.1, p. 63); the observer's distance d0 = ‖V‖ (the eye is the origin).
-  const V3 eyeHat = key_.localViewer ? normalizeGpu(v) : V3(T(0));
-  const V3 toEye = key_.localViewer ? neg(eyeHat) : V3(T(0), T(0), T(1));
-  T observerDistance(T(0));
-  for (const Light& l : lights_)
-    if (l.attenuationModel == AttenuationModel::Observer) {
-      observerDistance = Ops::sqrt(dotGpu(v, v));
-      break;
-    }
+  v.toEye = key.localViewer ? ops.neg(v.eyeHat) : V3(T(0), T(0), T(1));
+  if (observer_) v.observerDistance = ops.sqrt(ops.dot(v.position, v.position));
 
-  V3 col0 = material.sceneColor;
-  V3 col1(T(0));
-  V3& specularSum = key_.separateSpecular ? col1 : col0;
-  for (const Light& l : lights_) {
-    V3 vp = l.direction;  // VP, unit
-    T distanceSquared(T(1)), rsq(T(1));
-    if (l.positional) {
-      const V3 d = sub(l.position, v);  // VP = P − V
-      distanceSquared = dotGpu(d, d);
-      rsq = rsqrt(distanceSquared);
-      vp = scale(d, rsq);
-    }
-    // spot_i: GL's factor, or Warn's cos^c γ (the same operations).
-    T spot(T(1));
-    if (l.spotModel == scene::SpotModel::Warn) {
-      spot = models::warn(vp, l.spotDirection, l.spotExponent, l.spot, l.cosCutoff);
-    } else if (l.spot) {  // lighting.h's spotFactor: DP3(−VP, ŝ), the cone test, POW
-      const T d = dotGpu(neg(vp), l.spotDirection);
-      spot = Ops::ifAtLeast(d, l.cosCutoff, Ops::pow(Ops::maxZero(d), l.spotExponent));
-    }
-    // f_att: GL's (eq. 2.4, as llvmpipe evaluates it) or the lecture's.
-    T distance(T(1));
-    switch (l.attenuationModel) {
-      case AttenuationModel::GL:
-        if (l.attenuated) distance = distanceAttenuation(l.k, distanceSquared, rsq);
-        break;
-      case AttenuationModel::InverseSquare:
-        distance = models::inverseSquare(distanceSquared);
-        break;
-      case AttenuationModel::Clamped:
-        distance = models::clamped(l.k, Ops::sqrt(distanceSquared), distanceSquared);
-        break;
-      case AttenuationModel::Observer:
-        distance = models::observer(observerDistance, Ops::sqrt(distanceSquared));
-        break;
-    }
-    // att·spot: an absent factor is an exact 1, and multiplying by it changes no bit.
-    const T att = distance * spot;
-    const T nDotVP = dotGpu(n, vp);
-    const T diffuse = Ops::maxZero(nDotVP) * att;  // (n ⊙ VP)·att
-    const auto j = static_cast<std::size_t>(side);
-    mad(col0, att, l.ambient[j]);      // att·a_cm·a_cli
-    mad(col0, diffuse, l.diffuse[j]);  // (n ⊙ VP)·d_cm·d_cli
-    T term(T(0));
-    if (l.hasSpecular[j]) {
-      switch (specular_) {
-        case SpecularModel::Blinn: {
-          V3 h;  // ĥ as lighting.h forms it
-          if (key_.localViewer)
-            h = normalizeGpu(sub(vp, eyeHat));
-          else if (l.positional)
-            h = normalizeGpu(V3(vp.x + T(0), vp.y + T(0), vp.z + T(1)));
-          else
-            h = l.halfInfinite;
-          term = models::blinn(dotGpu(n, h), material.shininess);
-          break;
-        }
-        case SpecularModel::Phong:
-          term = models::phong(dotGpu(models::reflect(n, vp), toEye), material.shininess);
-          break;
-        case SpecularModel::TorranceSparrow:
-          term = models::torranceSparrow(n, vp, toEye, roughness_, refractiveIndex_);
-          break;
-      }
-      // f_i: no specular where N·L ≤ 0 (§2.14.1), then att; s_cm·s_cli.
-      mad(specularSum, Ops::ifPositive(nDotVP, term) * att, l.specular[j]);
-    }
-    if (record) {
-      ModelLightTerms<T> t;
-      t.distance = distance;
-      t.spot = spot;
-      t.nDotL = nDotVP;
-      t.specularTerm = term;
-      t.ambient = scale(l.ambient[j], att);
-      t.diffuse = scale(l.diffuse[j], diffuse);
-      t.specular = scale(l.specular[j], Ops::ifPositive(nDotVP, term) * att);
-      record->push_back(t);
-    }
-  }
-  // Clamped to [0, 1] (§2.14.6); c_sec = (0, 0, 0, 1) unless separate specular.
-  LitColor<T> r;
-  r.primary = glm::vec<4, T>(Ops::clampUnit(col0.x), Ops::clampUnit(col0.y), Ops::clampUnit(col0.z),
-                             material.alpha);
-  r.secondary = key_.separateSpecular
-                    ? glm::vec<4, T>(Ops::clampUnit(col1.x), Ops::clampUnit(col1.y),
-                                     Ops::clampUnit(col1.z), T(1))
-                    : glm::vec<4, T>(T(0), T(0), T(0), T(1));
-  return r;
+  const CompiledSide<T>& side = gl_.compiledSide(s);
+  Switches switches;
+  switches.localViewer = key.localViewer;
+  const auto sums = equation::sum(
+      ops, side.sceneColor, key.separateSpecular, static_cast<int>(gl_.lightCount()),
+      [&](int i, V3& col0, V3& specular) __attribute__((always_inline)) {
+        const auto l = static_cast<std::size_t>(i);
+        const CompiledLight<T>& light = gl_.compiledLight(l);
+        const auto& prod = light.side[static_cast<std::size_t>(s)];
+        models::LectureLaws<T> laws;
+        laws.spotModel = models_[l].spot;
+        laws.distanceModel = models_[l].attenuation;
+        laws.specularModel = specular_;
+        laws.roughness = roughness_;
+        laws.refractiveIndex = refractiveIndex_;
+        auto terms = [&](const equation::TermValues<T>& t) {
+          if (!record) return;
+          ModelLightTerms<T> r;
+          r.distance = t.distance;
+          r.spot = t.spot;
+          r.nDotL = t.nDotVP;
+          r.specularTerm = t.specular.term;
+          r.ambient = scale(prod.ambient, t.att);
+          r.diffuse = scale(prod.diffuse, t.diffuse);
+          r.specular = scale(prod.specular, ops.ifPositive(t.nDotVP, t.specular.term) * t.att);
+          record->push_back(r);
+        };
+        equation::lightTerm(ops, equation::valueKind(light.valueKind), switches, laws, light, s, v,
+                            side.shininess, col0, specular, terms);
+      });
+  return gl_.color(sums, s);
 }
 
 extern template class ModelLighting<float>;

@@ -11,7 +11,7 @@
 
 namespace lightlab::compare {
 
-// DESIGN.md: only interior pixels decide; every class is counted.
+// Only interior pixels decide; every class is counted (docs/tolerance.md).
 enum class PixelClass : std::uint8_t {
   Background = 0,        // neither image covers it
   Interior = 1,          // both cover, more than a pixel away from any silhouette

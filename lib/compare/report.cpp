@@ -1,5 +1,6 @@
 #include "compare/report.h"
 
+#include "compare/expected.h"
 #include "compare/heatmap.h"
 
 #include <algorithm>
@@ -190,41 +191,11 @@ std::string summary(const SceneResult& r) {
 
 bool parseExpected(const std::string& text, const std::string& fileName,
                    std::vector<ExpectedDeviation>& out, std::string& error) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    error = fileName + ": " + e.what();
+  std::vector<std::vector<std::string>> rows;
+  if (!parseDeviationList(text, fileName, {"scene", "level", "what", "why", "reproduction"}, rows,
+                          error))
     return false;
-  }
-  const nlohmann::json* list = &j;
-  if (j.is_object() && j.contains("deviations")) list = &j["deviations"];
-  if (!list->is_array()) {
-    error = fileName + ": expected a JSON array of deviations (or {\"deviations\": [...]})";
-    return false;
-  }
-  for (std::size_t i = 0; i < list->size(); ++i) {
-    const auto& e = (*list)[i];
-    ExpectedDeviation d;
-    auto field = [&](const char* key, std::string& dst, bool required) {
-      if (e.contains(key) && e[key].is_string()) {
-        dst = e[key].get<std::string>();
-        return true;
-      }
-      if (!required) return true;
-      error = fileName + ": deviations[" + std::to_string(i) + "]: missing string '" + key + "'";
-      return false;
-    };
-    if (!e.is_object()) {
-      error = fileName + ": deviations[" + std::to_string(i) + "]: expected an object";
-      return false;
-    }
-    if (!field("scene", d.scene, true) || !field("level", d.level, true) ||
-        !field("what", d.what, true) || !field("why", d.why, true) ||
-        !field("reproduction", d.reproduction, true))
-      return false;
-    out.push_back(d);
-  }
+  for (auto& r : rows) out.push_back({r[0], r[1], r[2], r[3], r[4]});
   return true;
 }
 
@@ -302,12 +273,6 @@ std::string verdictCell(const LevelResult& l) {
   return "<td class=fail>FAIL</td>";
 }
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
 std::string provenanceTable(const Provenance& p) {
   std::ostringstream h;
   h << "<table class=prov>";
@@ -366,7 +331,7 @@ std::string indexHtml(const ConformReport& r) {
         h << "<td colspan=2>—</td>";
         continue;
       }
-      h << verdictCell(*it) << "<td>" << number(it->comparison.interior.maxAbs) << "</td>";
+      h << verdictCell(*it) << "<td>" << formatNumber(it->comparison.interior.maxAbs) << "</td>";
     }
     if (s.stability.run)
       h << "<td class=" << (s.stability.unexpectedDeviations() ? "fail" : "pass") << ">"
@@ -406,14 +371,15 @@ std::string scenePageHtml(const SceneResult& s, const Provenance& p) {
          "<th>PSNR dB</th><th>exact</th><th>within 1 unit</th><th>values over</th>"
          "<th>worst (x, y, channel): GL / reference</th></tr>";
     auto row = [&](const char* name, const Metrics& m) {
-      h << "<tr><th>" << name << "</th><td>" << m.pixels << "</td><td>" << number(m.maxAbs)
-        << "</td><td>" << number(m.meanAbs) << "</td><td>" << number(m.rms) << "</td><td>"
-        << (std::isfinite(m.psnr) ? number(m.psnr) : "∞") << "</td><td>" << m.exactPixels
-        << "</td><td>" << m.within1Pixels << "</td><td>" << m.valuesOverThreshold << "</td><td>";
+      h << "<tr><th>" << name << "</th><td>" << m.pixels << "</td><td>" << formatNumber(m.maxAbs)
+        << "</td><td>" << formatNumber(m.meanAbs) << "</td><td>" << formatNumber(m.rms)
+        << "</td><td>" << (std::isfinite(m.psnr) ? formatNumber(m.psnr) : "∞") << "</td><td>"
+        << m.exactPixels << "</td><td>" << m.within1Pixels << "</td><td>" << m.valuesOverThreshold
+        << "</td><td>";
       if (m.worstX >= 0)
         h << "(" << m.worstX << ", " << m.worstY << ", "
-          << "RGB"[m.worstChannel] << "): " << number(m.worstGl) << " / "
-          << number(m.worstReference);
+          << "RGB"[m.worstChannel] << "): " << formatNumber(m.worstGl) << " / "
+          << formatNumber(m.worstReference);
       h << "</td></tr>";
     };
     row("interior", c.interior);
@@ -423,11 +389,11 @@ std::string scenePageHtml(const SceneResult& s, const Provenance& p) {
     for (int k = 0; k < kPixelClassCount; ++k)
       h << name(PixelClass(k)) << " " << c.classCounts[std::size_t(k)]
         << (k + 1 < kPixelClassCount ? ", " : "");
-    h << ". Threshold " << number(c.tolerance.threshold()) << " " << htmlEscape(c.tolerance.unit)
-      << " (interior values over it: at most " << number(c.tolerance.failFraction * 100)
-      << "%):</p><ul>";
+    h << ". Threshold " << formatNumber(c.tolerance.threshold()) << " "
+      << htmlEscape(c.tolerance.unit) << " (interior values over it: at most "
+      << formatNumber(c.tolerance.failFraction * 100) << "%):</p><ul>";
     for (const auto& part : c.tolerance.parts)
-      h << "<li>" << htmlEscape(part.name) << ": " << number(part.value) << " — "
+      h << "<li>" << htmlEscape(part.name) << ": " << formatNumber(part.value) << " — "
         << htmlEscape(part.derivation) << "</li>";
     h << "</ul><p>Run time: GL " << formatMs(l.glSeconds) << ", reference "
       << formatMs(l.referenceSeconds) << ".</p>\n";
@@ -458,7 +424,7 @@ std::string scenePageHtml(const SceneResult& s, const Provenance& p) {
       h << "<tr><th style='text-align:left'>" << htmlEscape(c.name) << "</th><td>"
         << htmlEscape(c.family) << "</td><td class=" << cls << ">" << htmlEscape(c.verdict)
         << (c.verdict == "deviation" ? (c.known ? " (known)" : " (unexpected)") : "") << "</td><td>"
-        << number(c.worstRatio) << "</td><td>" << htmlEscape(c.what) << "<br><small>"
+        << formatNumber(c.worstRatio) << "</td><td>" << htmlEscape(c.what) << "<br><small>"
         << htmlEscape(c.why) << "</small></td></tr>";
     }
     h << "</table>";
@@ -495,60 +461,6 @@ std::string junitXml(const ConformReport& r) {
   }
   x << "</testsuite>\n";
   return x.str();
-}
-
-std::string htmlEscape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-std::string htmlHead(const std::string& title) {
-  return "<!doctype html>\n<html lang=en><head><meta charset=utf-8><title>" + htmlEscape(title) +
-         "</title>\n<style>\n"
-         "body{font:15px/1.45 system-ui,sans-serif;margin:2em;color:#222;background:#fafafa}\n"
-         "h1{margin:0 0 .2em}.sub{color:#555;max-width:60em}\n"
-         ".grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(270px,1fr));gap:1.2em}\n"
-         "figure{margin:0;background:#fff;border:1px solid #ddd;border-radius:6px;padding:7px}\n"
-         "figure img{display:block;width:256px;height:auto;image-rendering:pixelated;"
-         "background:#000}\n"
-         "figcaption{font-size:13px;margin-top:.4em}figcaption p{margin:.3em 0 0;color:#444}\n"
-         ".sec{color:#777}.missing{width:256px;height:256px;display:flex;align-items:center;"
-         "justify-content:center;text-align:center;background:#eee;color:#666;font-size:13px}\n"
-         "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;"
-         "text-align:right}\n.pass{color:#1a7f37}.fail{color:#cf222e;font-weight:bold}"
-         ".expected{color:#9a6700}\n.row{display:flex;flex-wrap:wrap;gap:8px}.row figure img"
-         "{width:256px}\n.prov th{text-align:left}.prov td{text-align:left}\n"
-         "</style></head><body>\n";
-}
-
-std::string htmlFoot() { return "</body></html>\n"; }
-
-std::string formatMs(double seconds) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f ms", seconds * 1e3);
-  return buf;
 }
 
 }  // namespace lightlab::compare

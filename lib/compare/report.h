@@ -3,6 +3,8 @@
 #pragma once
 
 #include "compare/compare.h"
+#include "compare/format.h"
+#include "compare/html.h"
 
 #include <nlohmann/json.hpp>
 
@@ -52,7 +54,7 @@ struct SceneResult {
   std::size_t coverageMismatches = 0;
   double probeSpread = -1;  // max |llvmpipe − softpipe| over the probes; < 0: not measured
   std::string error;        // why the comparison could not run
-  int exitCode = 0;         // 0 pass, 1 fail, 2/3 as DESIGN.md
+  int exitCode = 0;         // 0 pass, 1 fail, 2 bad input, 3 no GL (verify/outcome.h)
   Provenance provenance;
   bool pass() const;       // every level passed
   bool explained() const;  // every failing level, and every stability deviation, is known
@@ -89,11 +91,5 @@ nlohmann::json toJson(const ConformReport& r);
 std::string indexHtml(const ConformReport& r);
 std::string scenePageHtml(const SceneResult& r, const Provenance& p);
 std::string junitXml(const ConformReport& r);
-
-// Shared page pieces.
-std::string htmlEscape(const std::string& text);
-std::string htmlHead(const std::string& title);
-std::string htmlFoot();
-std::string formatMs(double seconds);
 
 }  // namespace lightlab::compare

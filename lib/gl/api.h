@@ -3,7 +3,7 @@
 //
 // Internal to lib/gl: the only header that includes GL headers. lightlab never calls gl*
 // directly: a binary that links both libGL (GLVND) and libOSMesa resolves gl* to whichever
-// library the linker put first, and OSMesa then renders nothing, silently (DESIGN.md).
+// library the linker put first, and OSMesa then renders nothing, silently (docs/llvmpipe.md).
 #pragma once
 
 #include <GL/gl.h>

@@ -554,7 +554,9 @@ void DriverSession::objectState(std::size_t k, bool backAsFront) {
       {GL_DIFFUSE, &scene::Material::diffuse},
       {GL_SPECULAR, &scene::Material::specular},
       {GL_EMISSION, &scene::Material::emission}};
-  for (const auto& [pname, member] : colours) {
+  for (const auto& colour : colours) {
+    const GLenum pname = colour.first;  // not a structured binding: clang 14 cannot capture one
+    const auto member = colour.second;
     setMaterialParameter(s.front.*member, s.back.*member, front.*member, back.*member, backMatters,
                          [&](GLenum face, const glm::vec4& v) {
                            gl_.materialfv(face, pname, v);

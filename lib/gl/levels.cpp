@@ -97,7 +97,7 @@ FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
   if (isSoftpipe(backend)) {
     result.error =
         "feedback mode refused on softpipe: it crashes (segfault) in GL_FEEDBACK with "
-        "GL_3D_COLOR in this Mesa (LLVMPIPE.md); run the vertex level on llvmpipe";
+        "GL_3D_COLOR in this Mesa (docs/llvmpipe.md); run the vertex level on llvmpipe";
     return result;
   }
   // Client arrays always: Mesa 22.3's feedback path leaks the storage of a buffer object it

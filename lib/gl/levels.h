@@ -1,6 +1,7 @@
-// The two levels of comparison below the raster (DESIGN.md, "Three levels of comparison"):
-// (a) vertex — GL's lit vertex colours read back through feedback mode, and (b) equation probe
-// — GL's lighting equation evaluated at given eye-space points, one GL_POINT per pixel.
+// The two levels of comparison below the raster (docs/architecture.md, "Three levels of
+// comparison"): (a) vertex — GL's lit vertex colours read back through feedback mode, and (b)
+// equation probe — GL's lighting equation evaluated at given eye-space points, one GL_POINT per
+// pixel.
 //
 // Both set the lighting state through the Driver's own state code (driver_session.h): the same
 // glLight*/glMaterial*/glLightModel* calls, issued only where they differ from what the
@@ -58,7 +59,7 @@ struct FeedbackResult {
 // colour is matched to its vertex. Points have no facing: the colour is the front colour, also
 // under two-sided lighting. The projection is the scene's as it is (no pixels are drawn, so a
 // flipY() backend is not flipped). Refuses softpipe: it crashes (segfault) in feedback mode
-// with GL_3D_COLOR here (LLVMPIPE.md). Meshes over 2^24 vertices are refused (the index must
+// with GL_3D_COLOR here (docs/llvmpipe.md). Meshes over 2^24 vertices are refused (the index must
 // be exact in the float pass-through token). Draws from client arrays whatever
 // options.bufferObjects says (Mesa's feedback path leaks buffer objects: levels.cpp).
 FeedbackResult feedbackVertexColors(Backend& backend, const scene::Scene& scene,
@@ -83,12 +84,12 @@ struct ProbeResult {
   bool ok() const { return error.empty(); }
 };
 
-// GL's own lighting equation at given eye-space points (DESIGN.md level (b); also how genuine
-// fixed-function GL renders Phong shading). Probe i is one GL_POINT of size 1 at eye position
-// eyePositions[i] with normal eyeNormals[i], lit with the state of object objectIndices[i] (its
-// materials and its light subset: probes are grouped by object, one draw per group), drawn
-// into the backend's buffer with the scene's projection and the depth test off; the colour is
-// read back at pixels[i] ((x, y), row 0 at the top).
+// GL's own lighting equation at given eye-space points (the probe level of docs/architecture.md;
+// also how genuine fixed-function GL renders Phong shading). Probe i is one GL_POINT of size 1 at
+// eye position eyePositions[i] with normal eyeNormals[i], lit with the state of object
+// objectIndices[i] (its materials and its light subset: probes are grouped by object, one draw per
+// group), drawn into the backend's buffer with the scene's projection and the depth test off; the
+// colour is read back at pixels[i] ((x, y), row 0 at the top).
 //
 // The modelview is the identity, so GL's eye position is exactly the given floats, and so is
 // its eye normal (the inverse transpose of the identity is the identity). GL_NORMALIZE is on
@@ -103,7 +104,7 @@ struct ProbeResult {
 // (§2.14.1: back material, −n).
 //
 // Where it lands: points of size 1 land on pixel (floor(x), floor(y)) of their window position
-// (LLVMPIPE.md); an eye position interpolated at the pixel's centre projects within a tiny
+// (docs/llvmpipe.md); an eye position interpolated at the pixel's centre projects within a tiny
 // distance of that centre, hence onto its own pixel. This is verified, not assumed: a second
 // pass draws every probe again, unlit, with its index as an RGBA8 colour (index + 1 in the
 // four bytes), and the buffer read back says which probe each pixel holds; a probe found

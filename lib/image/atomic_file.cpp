@@ -1,7 +1,9 @@
 #include "image/atomic_file.h"
 
 #include <unistd.h>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -30,11 +32,24 @@ std::string commitTemporary(const std::string& tmp, const std::string& path) {
   return {};
 }
 
+std::string whyNotWritable(const std::string& path) {
+  const int error = errno;  // of the failed open, before anything else can change it
+  fs::path folder = fs::path(path).parent_path();
+  if (folder.empty()) folder = ".";
+  std::error_code ec;
+  const fs::file_status status = fs::status(folder, ec);
+  if (status.type() == fs::file_type::not_found)
+    return "the folder " + folder.string() + " does not exist";
+  if (!ec && status.type() != fs::file_type::directory) return folder.string() + " is not a folder";
+  return error ? std::string(std::strerror(error)) : std::string("reason unknown");
+}
+
 std::string writeFileAtomic(const std::string& path, std::string_view bytes) {
   const std::string tmp = temporaryPathFor(path);
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return path + ": cannot open for writing";
+    if (!out) return path + ": cannot open for writing (" + whyNotWritable(path) + ")";
     out.write(bytes.data(), std::streamsize(bytes.size()));
     out.flush();
     if (!out) {

@@ -2,6 +2,7 @@
 #include "scene/load.h"
 
 #include "scene/mesh.h"
+#include "scene/ranges.h"
 
 #include <toml++/toml.h>
 
@@ -177,12 +178,15 @@ std::string_view meshKeysOf(MeshKind kind) {
 std::optional<std::pair<int, int>> tessellationRange(MeshKind kind, std::string_view key) {
   const int hi = kMaxTessellation;
   const bool slicesStacks = kind == MeshKind::Sphere || kind == MeshKind::Cylinder;
-  if (key == "slices" && slicesStacks) return std::pair{3, hi};
-  // A sphere needs two stacks (two fans); a tube is fine with one.
-  if (key == "stacks" && slicesStacks) return std::pair{kind == MeshKind::Sphere ? 2 : 1, hi};
-  if ((key == "sides" || key == "rings") && kind == MeshKind::Torus) return std::pair{3, hi};
+  if (key == "slices" && slicesStacks) return std::pair{kMinSlices, hi};
+  if (key == "stacks" && slicesStacks) {
+    return std::pair{kind == MeshKind::Sphere ? kMinSphereStacks : kMinCylinderStacks, hi};
+  }
+  if ((key == "sides" || key == "rings") && kind == MeshKind::Torus) {
+    return std::pair{kMinSidesRings, hi};
+  }
   if (key == "divisions" && (kind == MeshKind::Plane || kind == MeshKind::Cube)) {
-    return std::pair{1, hi};
+    return std::pair{kMinDivisions, hi};
   }
   return std::nullopt;
 }
@@ -210,7 +214,7 @@ glm::vec4* colourField(Material& m, std::string_view key) {
   return nullptr;
 }
 
-const char* kGlRule = "GL 2.1 §2.14.1";
+const char* const kGlRule = kGlRangeRule;  // scene/ranges.h
 
 // ---------------------------------------------------------------------------------------------
 // The lecture's models beyond GL (reference/models.h): their names in files and what GL lacks.
@@ -552,10 +556,10 @@ class Loader {
   void checkShininess(const toml::node& node, const std::string& path, float v) {
     if (v < 0.0f) {
       error(node, path, "shininess " + number(v) + " is negative (it must be >= 0)");
-    } else if (target_ == Target::GL && v > kGlMaxShininess) {
+    } else if (target_ == Target::GL && !glAcceptsShininess(v)) {
       error(node, path,
-            "shininess " + number(v) + " is outside GL's range [0, 128] (" + kGlRule +
-                ", glMaterial: GL_INVALID_VALUE; target = \"reference\" allows it)");
+            "shininess " + number(v) + " is outside GL's range " + kGlShininessRange + " (" +
+                kGlRule + ", glMaterial: GL_INVALID_VALUE; target = \"reference\" allows it)");
     }
   }
 
@@ -826,20 +830,20 @@ void Loader::readLight(const toml::table& t, const std::string& path, Light& lig
     if (v < 0.0f) {
       error(*node, child(path, "spot_exponent"),
             "spot_exponent " + number(v) + " is negative (it must be >= 0)");
-    } else if (target_ == Target::GL && v > kGlMaxSpotExponent) {
+    } else if (target_ == Target::GL && !glAcceptsSpotExponent(v)) {
       error(*node, child(path, "spot_exponent"),
-            "spot_exponent " + number(v) + " is outside GL's range [0, 128] (" + kGlRule +
-                ", glLight: GL_INVALID_VALUE; target = \"reference\" allows it)");
+            "spot_exponent " + number(v) + " is outside GL's range " + kGlSpotExponentRange + " (" +
+                kGlRule + ", glLight: GL_INVALID_VALUE; target = \"reference\" allows it)");
     }
   }
   if (const toml::node* node = readFloat(t, "spot_cutoff", path, light.spotCutoff)) {
     const float v = light.spotCutoff;
     const std::string p = child(path, "spot_cutoff");
-    if (target_ == Target::GL && !(v >= 0.0f && v <= kGlMaxSpotCutoff) && v != 180.0f) {
+    if (target_ == Target::GL && !glAcceptsSpotCutoff(v)) {
       error(*node, p,
-            "spot_cutoff " + number(v) + " is outside GL's range [0, 90] and is not 180 (" +
+            "spot_cutoff " + number(v) + " is outside GL's range " + kGlSpotCutoffRange + " (" +
                 kGlRule + ", glLight: GL_INVALID_VALUE; target = \"reference\" allows up to 180)");
-    } else if (!(v >= 0.0f && v <= 180.0f)) {
+    } else if (!(v >= 0.0f && v <= kReferenceMaxSpotCutoff)) {
       error(*node, p, "spot_cutoff " + number(v) + " is outside [0, 180] degrees");
     }
   }
@@ -847,7 +851,7 @@ void Loader::readLight(const toml::table& t, const std::string& path, Light& lig
           readVec<3>(t, "attenuation", path, "(constant, linear, quadratic)", light.attenuation)) {
     bool negative = false;
     for (int i = 0; i < 3; ++i) {
-      if (light.attenuation[i] < 0.0f) {
+      if (!glAcceptsAttenuation(light.attenuation[i])) {
         negative = true;
         error(*node->as_array()->get(static_cast<std::size_t>(i)),
               element(child(path, "attenuation"), static_cast<std::size_t>(i)),
@@ -897,8 +901,8 @@ void Loader::readLightModels(const toml::table& t, const std::string& path, Ligh
           readEnum<SpotModel>(t, "spot_model", path, kSpotModels, light.spotModel)) {
     // Warn's factor is GL's spot factor (docs/models.md), but for a cutoff of 180, where GL
     // ignores the exponent.
-    if (light.spotModel == SpotModel::Warn && target_ == Target::GL && light.spotCutoff == 180.0f &&
-        light.spotExponent != 0.0f) {
+    if (light.spotModel == SpotModel::Warn && target_ == Target::GL &&
+        light.spotCutoff == kGlNoSpotCutoff && light.spotExponent != 0.0f) {
       error(*node, child(path, "spot_model"),
             "\"warn\" with spot_cutoff 180: Warn's cos^c fall-off covers the half-space in front "
             "of the source, but GL ignores spot_exponent when spot_cutoff is 180 (" +
@@ -1370,17 +1374,18 @@ std::vector<std::string> glRefusals(const Scene& scene) {
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& l = scene.lights[i];
     const std::string path = element("lights", i);
-    if (!(l.spotExponent >= 0.0f && l.spotExponent <= kGlMaxSpotExponent)) {
+    if (!glAcceptsSpotExponent(l.spotExponent)) {
       refusals.push_back(path + ".spot_exponent = " + number(l.spotExponent) +
-                         " is outside GL's range [0, 128]" + rule + ", glLight: GL_INVALID_VALUE)");
+                         " is outside GL's range " + kGlSpotExponentRange + rule +
+                         ", glLight: GL_INVALID_VALUE)");
     }
-    if (!(l.spotCutoff >= 0.0f && l.spotCutoff <= kGlMaxSpotCutoff) && l.spotCutoff != 180.0f) {
+    if (!glAcceptsSpotCutoff(l.spotCutoff)) {
       refusals.push_back(path + ".spot_cutoff = " + number(l.spotCutoff) +
-                         " is outside GL's range [0, 90] and is not 180" + rule +
+                         " is outside GL's range " + kGlSpotCutoffRange + rule +
                          ", glLight: GL_INVALID_VALUE)");
     }
     for (int k = 0; k < 3; ++k) {
-      if (l.attenuation[k] < 0.0f) {
+      if (!glAcceptsAttenuation(l.attenuation[k])) {
         refusals.push_back(element(path + ".attenuation", static_cast<std::size_t>(k)) + " = " +
                            number(l.attenuation[k]) + " is negative" + rule +
                            ", glLight: GL_INVALID_VALUE)");
@@ -1392,7 +1397,8 @@ std::vector<std::string> glRefusals(const Scene& scene) {
                          "\"" + (l.attenuationModel ? "" : " (from [render])") + " is " +
                          attenuationLack(m));
     }
-    if (l.spotModel == SpotModel::Warn && l.spotCutoff == 180.0f && l.spotExponent != 0.0f) {
+    if (l.spotModel == SpotModel::Warn && l.spotCutoff == kGlNoSpotCutoff &&
+        l.spotExponent != 0.0f) {
       refusals.push_back(
           path + ".spot_model = \"warn\" with spot_cutoff = 180 and spot_exponent = " +
           number(l.spotExponent) + ": GL ignores the exponent when the cutoff is 180" + rule +
@@ -1400,10 +1406,9 @@ std::vector<std::string> glRefusals(const Scene& scene) {
     }
   }
   auto material = [&](const Material& m, const std::string& path) {
-    if (!(m.shininess >= 0.0f && m.shininess <= kGlMaxShininess)) {
-      refusals.push_back(path + ".shininess = " + number(m.shininess) +
-                         " is outside GL's range [0, 128]" + rule +
-                         ", glMaterial: GL_INVALID_VALUE)");
+    if (!glAcceptsShininess(m.shininess)) {
+      refusals.push_back(path + ".shininess = " + number(m.shininess) + " is outside GL's range " +
+                         kGlShininessRange + rule + ", glMaterial: GL_INVALID_VALUE)");
     }
   };
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -1417,6 +1422,11 @@ std::vector<std::string> glRefusals(const Scene& scene) {
     }
   }
   return refusals;
+}
+
+std::optional<std::string_view> closestName(std::string_view name,
+                                            const std::vector<std::string_view>& known) {
+  return closest(name, known);
 }
 
 }  // namespace lightlab::scene

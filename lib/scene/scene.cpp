@@ -48,11 +48,8 @@ LightingKey Scene::key(std::size_t objectIndex) const {
   for (int i = 0; i < count; ++i) {
     if (!lightOn(object, i)) continue;
     const Light& light = lights[static_cast<std::size_t>(i)];
-    LightKey& k = result.lights[static_cast<std::size_t>(i)];
-    k.enabled = true;
-    k.positional = !light.isDirectional();
-    k.spot = light.isSpot();
-    k.attenuated = light.isAttenuated();
+    result.lights[static_cast<std::size_t>(i)] =
+        lightKey(light.position.w, light.spotCutoff, light.attenuation);
     ++result.lightCount;
     lightSpecular = lightSpecular || rgbNonZero(light.specular);
   }

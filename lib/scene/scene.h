@@ -174,6 +174,22 @@ struct LightKey {
   bool operator==(const LightKey&) const = default;
 };
 
+// The per-light bits from the values GL holds, as Mesa's make_state_key derives them from its
+// stored state: positional iff w != 0, spot iff cutoff != 180, attenuated iff positional and
+// k != (1, 0, 0). The one rule: Scene::key applies it to the scene's lights, and the reference
+// to a setup's eye-space lights (setups built by hand; its generic path, which decides at run
+// time). The GL driver decides what to issue apart from it (tests/gl/gl_key_agreement_test.cpp).
+template <class T>
+constexpr LightKey lightKey(const T& w, const T& cutoff, const glm::vec<3, T>& attenuation) {
+  LightKey k;
+  k.enabled = true;
+  k.positional = w != T(0);
+  k.spot = cutoff != T(180);
+  k.attenuated =
+      k.positional && (attenuation.x != T(1) || attenuation.y != T(0) || attenuation.z != T(0));
+  return k;
+}
+
 struct LightingKey {
   std::array<LightKey, kMaxLights> lights{};
   int lightCount = 0;  // lights enabled somewhere in the scene

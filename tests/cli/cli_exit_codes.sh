@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Exit codes and messages of bad usage and bad input (DESIGN.md: 2), never a crash; every bad
+# Exit codes and messages of bad usage and bad input (exit status 2), never a crash; every bad
 # scene of tests/scenes/bad gives its expected file:line:col message through the binary.
 source "$(dirname "$0")/cli_lib.sh"
 bad_dir=$SOURCE_DIR/tests/scenes/bad
@@ -28,7 +28,10 @@ expect_no_file x.png x.jpg noextension
 
 # Scenes that are not there or not scenes
 expect 2 "$LIGHTLAB" render no-such-scene -o x.png
-expect_err "'no-such-scene' is neither a scene file nor a built-in scene"
+expect_err "'no-such-scene' is neither a scene file nor a built-in scene \\(lightlab gallery --list\\)"
+# A near miss of a built-in name is suggested (the loader's rule for keys).
+expect 2 "$LIGHTLAB" render spott -o x.png
+expect_err "'spott' is neither a scene file nor a built-in scene \\(did you mean 'spot'\\?\\)"
 expect 2 "$LIGHTLAB" render missing.toml -o x.png
 expect_err 'missing\.toml'
 expect 2 "$LIGHTLAB" check missing.toml
@@ -86,6 +89,10 @@ expect_no_file reference-only.png
 # The good ones pass, and check prints what it found.
 expect 0 "$LIGHTLAB" check "$lit" "$SOURCE_DIR"/app/scenes/*.toml
 grep -qF "$lit: ok (2 lights, 2 objects" <<<"$out" || fail "check output: $out"
+# One of each is said in the singular.
+printf '[[lights]]\n[[objects]]\nmesh = "plane"\ndivisions = 1\n' >one.toml
+expect 0 "$LIGHTLAB" check one.toml
+grep -qF "one.toml: ok (1 light, 1 object, 2 triangles)" <<<"$out" || fail "check output: $out"
 # One bad file among good ones: 2, and the good ones are still reported.
 expect 2 "$LIGHTLAB" check "$lit" "$bad_dir/enum_mesh.toml"
 grep -qF "$lit: ok" <<<"$out" || fail "check stopped at the bad file: $out"

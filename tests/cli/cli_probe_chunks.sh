@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The probe level in chunks (app/comparison.cpp, kProbeChunk): the probes go to GL — this
+# The probe level in chunks (lib/verify/comparison.cpp, kProbeChunk): the probes go to GL — this
 # process's llvmpipe and the softpipe child — a bounded number at a time, into one buffer that
 # no chunk clears, so that every report figure and every image is the same whatever the chunk
 # size: one chunk, 1000 probes, 7 probes (hundreds of chunks, every group split across them).

@@ -15,6 +15,11 @@ for ext in png exr; do
   expect_no_file "adir.$ext"/* "$long.$ext"
 done
 [ -d adir.png ] || fail "adir.png (a directory) was replaced"
+# A PNG's message says why: the folder is missing, or is a file.
+expect 2 "$LIGHTLAB" render ambient -o nodir/x.png --size 32x32
+expect_err 'nodir/x\.png: cannot open for writing \(the folder nodir does not exist\)'
+expect 2 "$LIGHTLAB" render ambient -o afile/x.png --size 32x32
+expect_err 'afile/x\.png: cannot open for writing \(afile is not a folder\)'
 if [ "$(id -u)" != 0 ]; then  # root writes anywhere: a read-only directory only binds others
   mkdir -p ro && chmod 555 ro
   expect 2 "$LIGHTLAB" render ambient -o ro/x.png --size 32x32

@@ -180,7 +180,7 @@ TEST(GlBackend, TwoContextsInOneThread) {
   a->readPixels(later.data());
   b->readPixels(other.data());
   EXPECT_EQ(later, first);
-  const auto red = [w](const std::vector<float>& rgba, int x, int y) {
+  const auto red = [](const std::vector<float>& rgba, int x, int y) {
     return rgba[(std::size_t(y) * w + x) * 4];
   };
   EXPECT_GT(red(first, 4, 8), 0.5f);   // the left plane in a

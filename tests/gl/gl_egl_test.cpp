@@ -252,7 +252,7 @@ TEST(GlEgl, GalleryPixelsEqualOSMesa) {
   EXPECT_LT(flipDiffering, pixels / 1000);
 }
 
-// A plain y-up FBO is rasterized y-up: not OSMesa's pixels in general (LLVMPIPE.md measured
+// A plain y-up FBO is rasterized y-up: not OSMesa's pixels in general (docs/llvmpipe.md measured
 // ~1 ulp differences in smooth triangles), but the same image within float interpolation.
 TEST(GlEgl, YUpFboIsTheSameImageWithinRounding) {
   const std::vector<scene::Scene> scenes = gallery();
@@ -294,7 +294,7 @@ TEST(GlEgl, InterleavedWithOSMesaInOneThread) {
   BackendResult egl = make(BackendKind::Egl, PixelFormat::RGBA32F, w, h);
   BackendResult osmesa = make(BackendKind::OSMesa, PixelFormat::RGBA32F, w, h);
   ASSERT_TRUE(egl.backend && osmesa.backend) << egl.error << osmesa.error;
-  auto red = [w](const std::vector<float>& rgba, int x, int y) {
+  auto red = [](const std::vector<float>& rgba, int x, int y) {
     return rgba[(std::size_t(y) * w + x) * 4];
   };
   for (int round = 0; round < 2; ++round) {

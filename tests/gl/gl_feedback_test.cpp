@@ -6,6 +6,8 @@
 #include "gl/call_trace.h"
 #include "gl/driver.h"
 #include "gl/levels.h"
+#include "gl_test_backend.h"
+#include "reference/bound.h"
 #include "reference/lighting.h"
 #include "reference/lighting_setup.h"
 #include "reference/transform.h"
@@ -26,24 +28,12 @@
 namespace lightlab::gl {
 namespace {
 
-std::string processDriver() {
-  const char* name = std::getenv("GALLIUM_DRIVER");
-  return name && *name ? name : "llvmpipe";
-}
+using test_support::makeBackend;
+using test_support::processDriver;
 
-std::unique_ptr<Backend> makeBackend(int width, int height) {
-  BackendOptions options;
-  options.driver = processDriver();
-  options.width = width;
-  options.height = height;
-  BackendResult made = createBackend(options);
-  EXPECT_TRUE(made.backend) << made.error;
-  return std::move(made.backend);
-}
-
-#define SKIP_ON_SOFTPIPE()                                                         \
-  if (processDriver() == "softpipe")                                               \
-  GTEST_SKIP() << "softpipe crashes in feedback mode (LLVMPIPE.md): refused, see " \
+#define SKIP_ON_SOFTPIPE()                                                              \
+  if (processDriver() == "softpipe")                                                    \
+  GTEST_SKIP() << "softpipe crashes in feedback mode (docs/llvmpipe.md): refused, see " \
                   "RefusesSoftpipe"
 
 std::vector<scene::Scene> gallery() {
@@ -243,7 +233,7 @@ TEST(GlFeedback, TwoSidedGivesTheFrontColour) {
 TEST(GlFeedback, GalleryVertexColoursAgainstTheSpecification) {
   SKIP_ON_SOFTPIPE();
   using LD = long double;
-  using B = reference::Bounded<reference::FloatRounding>;
+  using B = reference::Bound<LD, reference::FloatRounding>;
   const std::vector<scene::Scene> scenes = gallery();
   ASSERT_GE(scenes.size(), 20u);
   std::size_t allVertices = 0, allFailures = 0;
@@ -261,7 +251,8 @@ TEST(GlFeedback, GalleryVertexColoursAgainstTheSpecification) {
       const reference::LightingSetup<LD> setupL = reference::makeSetup<LD>(s, prepared, k);
       const reference::Lighting<float> lightF(setupF);
       const reference::Lighting<LD> lightL(setupL);
-      const reference::Lighting<B> lightB(reference::boundedSetup(setupF, setupL));
+      const reference::Lighting<B> lightB(
+          reference::boundSetup<reference::FloatRounding>(setupL, setupF));
       const glm::mat4& m = prepared.objects[k].eyeFromObject;
       const auto normalsF = reference::makeNormalTransform<float>(m, s.render.normalize);
       const auto normalsL = reference::makeNormalTransform<LD>(m, s.render.normalize);

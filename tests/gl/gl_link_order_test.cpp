@@ -1,7 +1,7 @@
 // Built with libGL (GLVND) linked before libOSMesa (tests/gl/CMakeLists.txt): every gl* symbol
 // of this executable resolves to libGL, which renders nothing for an OSMesa context. lightlab
 // reaches GL only through the backend's entry points (api.h), so its OSMesa images are still
-// right (DESIGN.md, "Entry points per backend").
+// right (docs/architecture.md, "Entry points per backend").
 #include "gl/backend.h"
 #include "gl/driver.h"
 #include "scene/load.h"

@@ -6,6 +6,7 @@
 #include "gl/call_trace.h"
 #include "gl/driver.h"
 #include "gl/levels.h"
+#include "reference/bound.h"
 #include "reference/lighting.h"
 #include "reference/lighting_setup.h"
 #include "reference/renderer.h"
@@ -352,7 +353,7 @@ TEST(GlProbe, AContextAfterTheLevelsDrawsAsAFreshOne) {
 // same float inputs; unstable pixels (a discontinuity within the truth's bound) are counted.
 TEST(GlProbe, GalleryProbesLandAndAgreeWithTheSpecification) {
   using LD = long double;
-  using B = reference::Bounded<reference::FloatRounding>;
+  using B = reference::Bound<LD, reference::FloatRounding>;
   const std::vector<scene::Scene> scenes = gallery();
   ASSERT_GE(scenes.size(), 20u);
   std::size_t allProbes = 0, allMisses = 0, allFailures = 0;
@@ -390,7 +391,7 @@ TEST(GlProbe, GalleryProbesLandAndAgreeWithTheSpecification) {
       const auto setupL = reference::makeSetup<LD>(s, prepared, k);
       lightF.emplace_back(setupF);
       lightL.emplace_back(setupL);
-      lightB.emplace_back(reference::boundedSetup(setupF, setupL));
+      lightB.emplace_back(reference::boundSetup<reference::FloatRounding>(setupL, setupF));
     }
     std::size_t unstable = 0, exactFloat = 0, failures = 0, missReports = 0;
     double maxTruth = 0.0;

@@ -46,11 +46,11 @@ constexpr double gamma(int n) { return n * kU / (1.0 - n * kU); }
 //     the sum over terms (4); interpolation in perspective: c/w interpolated, times w (4)).
 //     So |GL − exact| ≤ γ(48)·Σ|term| ≈ 2.9e-6·Σ|term| (the sum of the terms' magnitudes
 //     before the clamp).
-// (2) Powers. llvmpipe computes x^y as exp2(y·log2 x) with polynomials (LLVMPIPE.md); the
+// (2) Powers. llvmpipe computes x^y as exp2(y·log2 x) with polynomials (docs/llvmpipe.md); the
 //     specification asks for about 1 part in 1e5 (§2.1.1), so a term with a power may be off
 //     by 1e-5 of itself, plus y times the relative error of its float base (≤ γ(16): a dot
 //     of 3 and two normalizations), which the power multiplies by y.
-// (3) RGBA8. llvmpipe stores round-half-even(255·x') of its float colour x' (LLVMPIPE.md;
+// (3) RGBA8. llvmpipe stores round-half-even(255·x') of its float colour x' (docs/llvmpipe.md;
 //     measured exactly by Rgba8IsTheQuantizedFloatRender below, softpipe too): x' is within the
 //     tolerance t of x, and the float product 255·x' adds at most 255·2^-24. So the byte is
 //     round(255·x) exactly unless 255·x lies within 255·(t + 2^-24) of a half integer, where it may

@@ -393,7 +393,9 @@ TEST(RasterRules, ClipPositionIsMesasFloatMvpAndTheViewportIsFused) {
         b[i] = reference::toWindowClipped(reference::clipPosition(mvp, v[t + std::size_t(i)]),
                                           viewport);
       }
-      for (auto [w, hits] : {std::pair{a, &twoStage}, std::pair{b, &unfused}}) {
+      for (auto pass : {std::pair{a, &twoStage}, std::pair{b, &unfused}}) {
+        const auto& w = pass.first;
+        auto* hits = pass.second;  // not a structured binding: clang 14 cannot capture one
         const auto s = reference::setupTriangle(w[0], w[1], w[2], true, true, CullMode::None);
         if (s)
           reference::forEachCoveredPixel(s->edges, width, height, [&](int x, int y) {

@@ -1,19 +1,23 @@
-// The predicted error bounds of reference/quad.h against the truth in __float128.
+// The predicted error bounds of reference/bound.h against the truth in __float128
+// (reference/quad.h).
 //
 // 1. Over seeded random trials (std::mt19937, fixed seed: random lights of every kind,
 //    materials, points, normals, local and infinite viewer, two-sided, separate specular), the
-//    reference's float result never exceeds its predicted bound QuadBound<FloatArithmetic>
+//    reference's float result never exceeds its predicted bound Bound<Quad, FloatArithmetic>
 //    (docs/error-bounds.md: every operation's rounding u|z| plus the propagation of its inputs'
 //    errors; pow multiplies the relative error of its base by the exponent), per channel, and
-//    its double result never exceeds QuadBound<DoubleArithmetic>. The bound is not vacuous: the
+//    its double result never exceeds Bound<Quad, DoubleArithmetic>. The bound is not vacuous: the
 //    median of error/bound is reported and asserted above a floor.
-// 2. The bound is lighting.h's Bounded<FloatRounding> rule for rule: the two agree to 10⁻⁶
-//    relative where both apply (they differ only by the truth's own unit, 2^-112 against 2^-64).
+// 2. One set of rules (reference/bound.h) on two truths: against __float128 (FloatArithmetic)
+//    and against long double (Bound<long double, FloatRounding>, the reference's per-pixel bound)
+//    the float bounds agree to 10⁻⁶ relative where both apply (they differ only by the truth's own
+//    unit, 2^-112 against 2^-64).
 // 3. GL's allowance is the same condition numbers carried with 10⁻⁵ in place of u = 2^-24: the
 //    ratio of the two bounds is 10⁻⁵/2^-24 ≈ 167.77 wherever first-order terms dominate.
 // 4. Directed cases: the specular power's condition number is the shininess, 0⁰ = 1 is exact,
 //    f_i and the spot cone flag their jumps, overflow and flushed underflow are unbounded, and
 //    the Mesa shininess-0 bug (docs/lighting.md) is outside GL's allowance.
+#include "reference/bound.h"
 #include "reference/lighting.h"
 #include "reference/lighting_setup.h"
 #include "reference/quad.h"
@@ -40,15 +44,14 @@ using test_support::randomMaterial;
 using test_support::randomSetup;
 
 using LD = long double;
-using QF = QuadBound<FloatArithmetic>;
-using QD = QuadBound<DoubleArithmetic>;
-using QG = QuadBound<GlSpecification>;
+using QF = Bound<Quad, FloatArithmetic>;
+using QD = Bound<Quad, DoubleArithmetic>;
+using QG = Bound<Quad, GlSpecification>;
+using LF = Bound<LD, FloatRounding>;  // float against the long double truth
 
 constexpr std::uint32_t kSeed = 20240613u;
 constexpr int kSetups = 3000;
 constexpr int kPointsPerSetup = 4;
-
-
 
 template <class T>
 glm::vec<4, T> widen4(const glm::vec4& v) {
@@ -76,7 +79,7 @@ struct Trials {
   std::size_t violations = 0;  // channels whose error exceeds its bound
   std::string firstViolation;
   LD maxFloatRatio = 0, maxDoubleRatio = 0, maxFloatError = 0;
-  std::vector<LD> floatRatios, doubleRatios, glOverFloat, oursOverBounded;
+  std::vector<LD> floatRatios, doubleRatios, glOverFloat, quadOverLongDouble;
 };
 
 Trials runTrials() {
@@ -90,11 +93,10 @@ Trials runTrials() {
     const Lighting<float> single(f);
     const Lighting<double> twice(d);
     const Lighting<Quad> truth(q);
-    const Lighting<QF> floatBound(quadBoundSetup<FloatArithmetic>(q, f));
-    const Lighting<QD> doubleBound(quadBoundSetup<DoubleArithmetic>(q, d));
-    const Lighting<QG> glBound(quadBoundSetup<GlSpecification>(q, q));
-    const LightingSetup<Bounded<FloatRounding>> bs = boundedSetup<FloatRounding>(f, ld);
-    const Lighting<Bounded<FloatRounding>> bounded(bs);
+    const Lighting<QF> floatBound(boundSetup<FloatArithmetic>(q, f));
+    const Lighting<QD> doubleBound(boundSetup<DoubleArithmetic>(q, d));
+    const Lighting<QG> glBound(boundSetup<GlSpecification>(q, q));
+    const Lighting<LF> longDoubleBound(boundSetup<FloatRounding>(ld, f));
     for (int k = 0; k < kPointsPerSetup; ++k) {
       glm::vec4 p(r.uniform(-5, 5), r.uniform(-5, 5), r.uniform(-15, -1), 1.0f);
       if (r.chance(0.1)) p *= r.uniform(0.5f, 2.0f);  // the same point, w != 1
@@ -107,8 +109,7 @@ Trials runTrials() {
       const auto bf = channels(floatBound.shade(widen4<QF>(p), widen3<QF>(n), back));
       const auto bd = channels(doubleBound.shade(widen4<QD>(p), widen3<QD>(n), back));
       const auto bg = channels(glBound.shade(widen4<QG>(p), widen3<QG>(n), back));
-      const auto bb = channels(bounded.shade(widen4<Bounded<FloatRounding>>(p),
-                                             widen3<Bounded<FloatRounding>>(n), back));
+      const auto bb = channels(longDoubleBound.shade(widen4<LF>(p), widen3<LF>(n), back));
       for (int c = 0; c < 8; ++c) {
         ++t.values;
         // The bound's value is the truth, bit for bit (the same operations in __float128).
@@ -139,7 +140,7 @@ Trials runTrials() {
           if (!bf[c].unstable && !bg[c].unstable)
             t.glOverFloat.push_back(bg[c].error / bf[c].error);
           if (bb[c].error > 0 && !bb[c].unstable)
-            t.oursOverBounded.push_back(bf[c].error / bb[c].error);
+            t.quadOverLongDouble.push_back(bf[c].error / bb[c].error);
         }
         // GL's allowance is never tighter than float's rounding (10⁻⁵ > 2^-24 in every rule).
         EXPECT_GE(bg[c].error, bf[c].error * (1 - 1e-9L)) << "setup " << s << " channel " << c;
@@ -176,11 +177,12 @@ TEST(ReferenceBound, FloatAndDoubleErrorsNeverExceedTheirBoundsAgainstQuad) {
   EXPECT_GT(t.maxFloatRatio, 0.5L);  // somewhere the bound is nearly reached
 }
 
-TEST(ReferenceBound, IsLightingsBoundedRuleForRule) {
+TEST(ReferenceBound, FloatBoundIsTheSameOnBothTruths) {
   const Trials& t = trials();
-  ASSERT_FALSE(t.oursOverBounded.empty());
-  const auto [lo, hi] = std::minmax_element(t.oursOverBounded.begin(), t.oursOverBounded.end());
-  std::cout << "[ reference_bound ] QuadBound<float> / Bounded<FloatRounding>: [" << double(*lo)
+  ASSERT_FALSE(t.quadOverLongDouble.empty());
+  const auto [lo, hi] =
+      std::minmax_element(t.quadOverLongDouble.begin(), t.quadOverLongDouble.end());
+  std::cout << "[ reference_bound ] float bound, __float128 / long double truth: [" << double(*lo)
             << ", " << double(*hi) << "]\n";
   // Same rules; the two differ by the truth's unit (2^-112 against 2^-64: relative 2^-40) and by
   // evaluating the value in __float128 rather than long double (relative 10⁻¹⁹ in each term).
@@ -222,11 +224,11 @@ LightingSetup<float> specularSetup(const glm::vec3& l, float shininess) {
 }
 
 template <class M>
-LitColor<QuadBound<M>> boundAt(const LightingSetup<float>& f, const glm::vec3& p,
-                               const glm::vec3& n, bool normalize = false) {
+LitColor<Bound<Quad, M>> boundAt(const LightingSetup<float>& f, const glm::vec3& p,
+                                 const glm::vec3& n, bool normalize = false) {
   const LightingSetup<Quad> q = widenSetup<Quad>(f);
-  const Lighting<QuadBound<M>> l(quadBoundSetup<M>(q, f));
-  using B = QuadBound<M>;
+  using B = Bound<Quad, M>;
+  const Lighting<B> l(boundSetup<M>(q, f));
   return l.shade(glm::vec<4, B>(B(p.x), B(p.y), B(p.z), B(1)), glNormal(widen3<B>(n), normalize),
                  false);
 }

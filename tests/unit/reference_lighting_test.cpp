@@ -440,19 +440,22 @@ TYPED_TEST(LightingTerm, TermsSumToTheResult) {
   EXPECT_EQ(t.lights[1].attenuation, T(1));  // directional: att = 1
 }
 
-TEST(LightingKey, MustAgreeWithTheLights) {
+// The key is Scene::key's, derived once in the scene: Lighting compiles its kernels from it
+// without checking it against the values (no second derivation), and shadeGeneric decides from
+// the values. Only the count must agree: entry j of the enabled keys is light j.
+TEST(LightingKey, KernelsFollowTheKeyAndGenericTheValues) {
   LightEye<float> l = darkLight<float>(v4<float>(0, 0, 1, 1));
   l.specular = v4<float>(1, 1, 1);
   MaterialT<float> m = blackMaterial<float>();
   m.specular = v4<float>(1, 1, 1);
-  LightingSetup<float> s = setupOf<float>({l}, m);
-  EXPECT_NO_THROW(Lighting<float>{s});
-  LightingSetup<float> wrongKind = s;
-  wrongKind.key.lights[0].positional = false;
-  EXPECT_THROW(Lighting<float>{wrongKind}, std::invalid_argument);
+  const LightingSetup<float> s = setupOf<float>({l}, m);
+  const glm::vec3 up(0, 0, 1);  // n = ĥ at the origin under the light at (0, 0, 1): (n·ĥ)^0 = 1
+  EXPECT_EQ(Lighting<float>(s).shade(kOrigin<float>, up, false).primary.r, 1.0f);
   LightingSetup<float> noSpecular = s;
   noSpecular.key.specular = false;
-  EXPECT_THROW(Lighting<float>{noSpecular}, std::invalid_argument);
+  const Lighting<float> without(noSpecular);
+  EXPECT_EQ(without.shade(kOrigin<float>, up, false).primary.r, 0.0f);         // no specular kernel
+  EXPECT_EQ(without.shadeGeneric(kOrigin<float>, up, false).primary.r, 1.0f);  // the values'
   LightingSetup<float> extra = s;
   extra.key.lights[3].enabled = true;
   EXPECT_THROW(Lighting<float>{extra}, std::invalid_argument);

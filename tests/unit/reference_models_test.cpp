@@ -211,17 +211,12 @@ TEST(ReferenceModels, WarnIsCosineToTheConcentration) {
 
 using test_support::Random;
 
-template <class T>
-glm::vec<4, T> widen4(const glm::vec4& c) {
-  return {T(c.x), T(c.y), T(c.z), T(c.w)};
-}
-
 // Random lights of every kind GL has (directional, positional, spot, attenuated), materials,
-// viewer and two-sidedness; the same float state in T.
+// viewer and two-sidedness; the same float state in T (widenSetup).
 template <class T>
 ModelSetup<T> randomSetup(Random& r) {
   ModelSetup<T> m;
-  LightingSetup<T>& s = m.lighting;
+  LightingSetup<float> s;
   s.key.localViewer = r.chance(0.5);
   s.key.twoSide = r.chance(0.5);
   s.key.separateSpecular = r.chance(0.5);
@@ -244,24 +239,25 @@ ModelSetup<T> randomSetup(Random& r) {
     l.spotCosCutoff = spotCosCutoff<float>(l.spotCutoff);
     if (positional && r.chance(0.6))
       l.attenuation = {r.uniform(0.05f, 2), r.uniform(0, 1), r.uniform(0, 0.5f)};
-    s.lights.push_back(convertLight<T>(l));
+    s.lights.push_back(l);
     m.attenuation.push_back(AttenuationModel::GL);
     // Warn where it is GL's factor: inside a cone (a cutoff of 180 has no spot in GL).
     m.spot.push_back(spot && r.chance(0.5) ? SpotModel::Warn : SpotModel::GL);
   }
   auto material = [&] {
-    MaterialT<T> mt;
-    mt.ambient = widen4<T>(r.color());
-    mt.diffuse = widen4<T>(r.color());
-    mt.specular = r.chance(0.2) ? glm::vec<4, T>(0, 0, 0, 1) : widen4<T>(r.color());
-    mt.emission = widen4<T>(r.color() * 0.3f);
-    mt.shininess = T(r.chance(0.2) ? 0.0f : r.uniform(0, 128));
+    MaterialT<float> mt;
+    mt.ambient = r.color();
+    mt.diffuse = r.color();
+    mt.specular = r.chance(0.2) ? glm::vec4(0, 0, 0, 1) : r.color();
+    mt.emission = r.color() * 0.3f;
+    mt.shininess = r.chance(0.2) ? 0.0f : r.uniform(0, 128);
     return mt;
   };
   s.front = material();
   s.back = r.chance(0.5) ? s.front : material();
-  s.sceneAmbient = widen4<T>(r.color() * 0.5f);
-  refreshKey(s);
+  s.sceneAmbient = r.color() * 0.5f;
+  m.lighting = widenSetup<T>(s);
+  refreshKey(m.lighting);
   return m;
 }
 

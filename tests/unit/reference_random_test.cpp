@@ -3,8 +3,8 @@
 //
 // 1. Specialized == generic, bit for bit, in float (and double, long double).
 // 2. float against long double, asserted per sample with a DERIVED bound: the running error
-//    analysis Bounded<FloatRounding> (reference/lighting.h) replays the float evaluation and
-//    carries, through every operation, a bound on how far the float result can be:
+//    analysis Bound<long double, FloatRounding> (reference/bound.h) replays the float evaluation
+//    and carries, through every operation, a bound on how far the float result can be:
 //      + −   |ẑ − z| ≤ u|z| + (1 + u)(e_x + e_y)
 //      ×     |ẑ − z| ≤ u|z| + (1 + u)(|x|e_y + |y|e_x + e_x e_y) + η
 //      ÷     |ẑ − z| ≤ u|z| + (1 + u)(e_x + |z|e_y)/(|y| − e_y) + η
@@ -17,6 +17,7 @@
 //    docs/lighting.md derives each rule. The assertion is |float − long double| ≤ bound per
 //    channel per sample; the maximum of error/bound is reported (and must be ≤ 1).
 // 3. The bound's value is the long double result (it runs the same operations).
+#include "reference/bound.h"
 #include "reference/lighting.h"
 #include "reference/lighting_setup.h"
 
@@ -40,38 +41,11 @@ using test_support::randomMaterial;
 using test_support::randomSetup;
 
 using LD = long double;
-using B = Bounded<FloatRounding>;
+using B = Bound<LD, FloatRounding>;
 
 constexpr std::uint32_t kSeed = 20240613u;
 constexpr int kSetups = 5000;
 constexpr int kPointsPerSetup = 4;
-
-
-template <class T>
-MaterialT<T> widen(const MaterialT<float>& m) {
-  auto v = [](const glm::vec4& c) { return glm::vec<4, T>(T(c.x), T(c.y), T(c.z), T(c.w)); };
-  MaterialT<T> w;
-  w.ambient = v(m.ambient);
-  w.diffuse = v(m.diffuse);
-  w.specular = v(m.specular);
-  w.emission = v(m.emission);
-  w.shininess = T(m.shininess);
-  return w;
-}
-
-// The same float scene in T (GL's float state, exactly; cos(cutoff) per T).
-template <class T>
-LightingSetup<T> widen(const LightingSetup<float>& f) {
-  LightingSetup<T> s;
-  s.key = f.key;
-  for (const auto& l : f.lights) s.lights.push_back(convertLight<T>(l));
-  s.front = widen<T>(f.front);
-  s.back = widen<T>(f.back);
-  const glm::vec4& a = f.sceneAmbient;
-  s.sceneAmbient = glm::vec<4, T>(T(a.x), T(a.y), T(a.z), T(a.w));
-  return s;
-}
-
 
 struct Point {
   glm::vec4 position;
@@ -110,7 +84,7 @@ void expectSpecializedIsGeneric() {
   Random r(kSeed);
   int samples = 0;
   for (int s = 0; s < kSetups; ++s) {
-    const LightingSetup<T> setup = widen<T>(randomSetup(r));
+    const LightingSetup<T> setup = widenSetup<T>(randomSetup(r));
     const Lighting<T> lighting(setup);
     for (int k = 0; k < kPointsPerSetup; ++k) {
       const Point p = randomPoint(r);
@@ -138,8 +112,8 @@ TEST(ReferenceRandom, FloatAgainstLongDoubleWithinTheDerivedBound) {
   int channels = 0;
   for (int s = 0; s < kSetups; ++s) {
     const LightingSetup<float> f = randomSetup(r);
-    const LightingSetup<LD> t = widen<LD>(f);
-    const LightingSetup<B> b = boundedSetup<FloatRounding>(f, t);
+    const LightingSetup<LD> t = widenSetup<LD>(f);
+    const LightingSetup<B> b = boundSetup<FloatRounding>(t, f);
     const Lighting<float> lf(f);
     const Lighting<LD> lt(t);
     lights += static_cast<int>(f.lights.size());
@@ -198,10 +172,10 @@ TEST(ReferenceRandom, FloatAgainstLongDoubleWithinTheDerivedBound) {
 // the bound must then cover the whole jump (and say so).
 void expectBoundHolds(const LightingSetup<float>& f, const glm::vec4& p, const glm::vec3& n,
                       bool expectUnstable) {
-  const LightingSetup<LD> t = widen<LD>(f);
+  const LightingSetup<LD> t = widenSetup<LD>(f);
   const LitColor<float> cf = shade(f, p, n, false);
   const LitColor<LD> ct = shade(t, glm::vec<4, LD>(p), glm::vec<3, LD>(n), false);
-  const LitColor<B> cb = errorBound<FloatRounding>(boundedSetup<FloatRounding>(f, t), p, n, false);
+  const LitColor<B> cb = errorBound<FloatRounding>(boundSetup<FloatRounding>(t, f), p, n, false);
   bool unstable = false;
   for (int c = 0; c < 4; ++c) {
     EXPECT_LE(std::fabs(static_cast<LD>(cf.primary[c]) - ct.primary[c]), cb.primary[c].error);

@@ -402,7 +402,7 @@ TEST(SceneLoad, GalleryScenesLoad) {
     }
   }
   std::sort(files.begin(), files.end());
-  EXPECT_GE(files.size(), 20u) << "the gallery (GALLERY.md) has more than 20 scenes";
+  EXPECT_GE(files.size(), 20u) << "the gallery (docs/gallery.md) has more than 20 scenes";
   for (const fs::path& f : files) {
     const LoadResult result = loadScene(f.string());
     EXPECT_TRUE(result.ok()) << f;

@@ -1,12 +1,12 @@
-// The stability suite's cases (app/stability): the list, each case's truth, the reference's own
-// float error against its bound, the verdict rules on synthetic GL results, stabilityCasesFor,
-// and a few verdicts of the real suite on GL (the lightlab binary, when it is built and GL runs).
-//
-// The suite's sources live in app/ (they are part of the lightlab command); tests/unit links the
-// libraries only, so the three GL-free sources are compiled into this test directly.
-#include "../../app/stability/cases.cpp"
-#include "../../app/stability/evaluate.cpp"
-#include "../../app/stability/verdict.cpp"
+// The stability suite's cases (lib/verify/stability): the list, each case's truth, the
+// reference's own float error against its bound, the verdict rules on synthetic GL results,
+// stabilityCasesFor, and a few verdicts of the real suite on GL (the lightlab binary, when it is
+// built and GL runs).
+#include "verify/stability/cases.h"
+#include "verify/stability/evaluate.h"
+#include "verify/stability/verdict.h"
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -22,7 +22,7 @@
 #include <set>
 #include <sstream>
 
-namespace lightlab::app::stability {
+namespace lightlab::verify::stability {
 namespace {
 
 const std::vector<Case>& cases() {
@@ -250,4 +250,4 @@ TEST(StabilityOnGl, KnownVerdicts) {
 }
 
 }  // namespace
-}  // namespace lightlab::app::stability
+}  // namespace lightlab::verify::stability

@@ -1,16 +1,22 @@
-# The window (lib/gl/window). The model tests need no display; the GL ones run under
-# `xvfb-run -a` (a private X server each), skipped with a message when xvfb-run is missing.
+# The window: the application (app/window), its GL (lib/gl: scene_context, ui_context) and
+# what it edits with (lib/scene: edit, presets, write). The editor's test needs neither GL nor
+# the window and is built without it too; listing_diff_test needs no display; the GL ones run
+# under `xvfb-run -a` (a private X server each), skipped with a message when xvfb-run is
+# missing.
+get_filename_component(lightlab_root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+add_executable(scene_editor_test scene_editor_test.cpp)
+target_link_libraries(scene_editor_test PRIVATE lightlab_scene_edit lightlab_scene
+  GTest::gtest_main)
+target_compile_definitions(scene_editor_test PRIVATE LIGHTLAB_SOURCE_DIR="${lightlab_root}")
+gtest_discover_tests(scene_editor_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "window")
+
 if(NOT TARGET lightlab_window)
   return()
 endif()
-get_filename_component(lightlab_root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 
-foreach(name scene_editor_test scene_toml_test listing_diff_test)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE lightlab_window_model lightlab_scene GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE LIGHTLAB_SOURCE_DIR="${lightlab_root}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "window")
-endforeach()
+add_executable(listing_diff_test listing_diff_test.cpp)
+target_link_libraries(listing_diff_test PRIVATE lightlab_window GTest::gtest_main)
+gtest_discover_tests(listing_diff_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "window")
 
 find_program(XVFB_RUN xvfb-run)
 if(NOT XVFB_RUN)
@@ -18,12 +24,17 @@ if(NOT XVFB_RUN)
   return()
 endif()
 
-# One CTest entry per executable: each runs whole under its own X server.
+# One CTest entry per executable: each runs whole under its own X server. -noreset: these
+# executables initialize and terminate GLFW once per test, and Xvfb by default resets when its
+# last client disconnects — a test starting during the reset found no display ("X11: Failed to
+# open display :100", window_pixels_test, 1 run in 2 of the whole suite at -j2). The screen is
+# xvfb-run's default.
 foreach(name window_pixels_test window_edit_test window_resize_test window_reload_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE lightlab_window GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE LIGHTLAB_SOURCE_DIR="${lightlab_root}")
-  add_test(NAME window.${name} COMMAND ${XVFB_RUN} -a $<TARGET_FILE:${name}>)
+  add_test(NAME window.${name}
+           COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24 -noreset" $<TARGET_FILE:${name}>)
   set_tests_properties(window.${name} PROPERTIES TIMEOUT 300 LABELS "window")
 endforeach()
 

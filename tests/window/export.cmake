@@ -1,6 +1,6 @@
 # lightlab window --export: STEM.toml passes `lightlab check` and renders the same pixels as the
 # scene it came from; STEM.c is, but for its title line, what `lightlab trace --client-arrays`
-# writes (the window's frames draw from client arrays: lib/gl/window/scene_context.cpp).
+# writes (the window's frames draw from client arrays: lib/gl/scene_context.cpp).
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 function(run)

@@ -1,4 +1,4 @@
-#include "gl/window/listing_diff.h"
+#include "window/listing_diff.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // The window's editable state without any UI: what each edit does, that a value GL would
 // refuse cannot be entered, and undo/redo.
-#include "gl/window/scene_editor.h"
+#include "scene/edit.h"
 
-#include "gl/window/material_presets.h"
-#include "gl/window/scene_toml.h"
 #include "scene/load.h"
 #include "scene/mesh.h"
+#include "scene/presets.h"
+#include "scene/write.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include <limits>
 #include <random>
 
-namespace lightlab::window {
+namespace lightlab::scene {
 namespace {
 
 scene::Scene gallery(const std::string& name) {
@@ -31,7 +31,7 @@ TEST(SceneEditor, UneditedIsTheLoadedScene) {
     SCOPED_TRACE(name);
     const scene::Scene s = gallery(name);
     SceneEditor editor(s);
-    EXPECT_EQ(sceneToToml(editor.scene()), sceneToToml(s));
+    EXPECT_EQ(scene::writeScene(editor.scene()), scene::writeScene(s));
   }
 }
 
@@ -132,7 +132,7 @@ TEST(SceneEditor, NoEditMakesASceneGlRefuses) {
     }
     // The edited scene still loads: its TOML export passes the loader's checks.
     if (step % 500 == 0) {
-      const scene::LoadResult back = scene::parseScene(sceneToToml(e.scene()), "edited.toml");
+      const scene::LoadResult back = scene::parseScene(scene::writeScene(e.scene()), "edited.toml");
       ASSERT_TRUE(back.ok()) << back.diagnostics.front().format();
     }
   }
@@ -166,7 +166,7 @@ TEST(SceneEditor, LightsSwitchOnAndOff) {
 TEST(SceneEditor, UndoRedoAndGestures) {
   const scene::Scene s = gallery("intro-terms");
   SceneEditor e(s);
-  const std::string original = sceneToToml(e.scene());
+  const std::string original = scene::writeScene(e.scene());
   // A slider drag: many values, one undo step.
   for (float v = 1.0f; v <= 64.0f; v *= 2.0f) EXPECT_TRUE(e.setShininess(0, Face::Front, v));
   EXPECT_EQ(e.undoDepth(), 1u);
@@ -191,7 +191,7 @@ TEST(SceneEditor, UndoRedoAndGestures) {
   EXPECT_FALSE(e.undo());
   scene::Scene withEye = s;
   withEye.camera.eye = eye;
-  EXPECT_EQ(sceneToToml(e.scene()), sceneToToml(withEye));
+  EXPECT_EQ(scene::writeScene(e.scene()), scene::writeScene(withEye));
   EXPECT_TRUE(e.redo());
   EXPECT_EQ(e.scene().objects[0].front.shininess, 64.0f);
   // A new edit drops what could be redone.
@@ -294,4 +294,4 @@ TEST(SceneEditor, CameraOrbitAndZoom) {
 }
 
 }  // namespace
-}  // namespace lightlab::window
+}  // namespace lightlab::scene

@@ -5,11 +5,11 @@
 // Runs under xvfb-run.
 #include "gl/backend.h"
 #include "gl/driver.h"
-#include "gl/window/listing_diff.h"
-#include "gl/window/scene_context.h"
-#include "gl/window/scene_editor.h"
+#include "gl/scene_context.h"
+#include "scene/edit.h"
 #include "scene/load.h"
 #include "scene/prepared.h"
+#include "window/listing_diff.h"
 
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
@@ -18,6 +18,10 @@
 
 namespace lightlab::window {
 namespace {
+
+using scene::Face;
+using scene::LightColor;
+using scene::SceneEditor;
 
 scene::Scene gallery(const std::string& name) {
   const scene::LoadResult r =

@@ -1,15 +1,15 @@
 // The scripted window without UI draws the same pixels as OSMesa: the window's own buffer is a
-// window-system buffer, which Mesa rasterizes y-down exactly as OSMesa's (LLVMPIPE.md;
+// window-system buffer, which Mesa rasterizes y-down exactly as OSMesa's (docs/llvmpipe.md;
 // measured here: bit-identical, where a framebuffer object differs by ~1e-5 in float).
 // Runs under xvfb-run (tests/window/CMakeLists.txt).
 #include "gl/api.h"
 #include "gl/backend.h"
 #include "gl/driver.h"
-#include "gl/window/scene_context.h"
-#include "gl/window/window_app.h"
+#include "gl/scene_context.h"
 #include "image/image.h"
 #include "scene/load.h"
 #include "scene/prepared.h"
+#include "window/window_app.h"
 
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
@@ -121,7 +121,7 @@ GLFWwindow* hiddenWindow(const char* title) {
 }
 
 // The measured fact behind --no-ui drawing into the window's own buffer: a framebuffer object
-// is drawn y-up, and its float pixels are not OSMesa's (LLVMPIPE.md). If this starts to fail,
+// is drawn y-up, and its float pixels are not OSMesa's (docs/llvmpipe.md). If this starts to fail,
 // Mesa's orientation changed: docs/window.md and the window's reference orientation follow.
 TEST(WindowPixels, FramebufferObjectIsDrawnTheOtherWay) {
   const scene::Scene s = gallery("shading-gouraud");
@@ -159,7 +159,7 @@ TEST(WindowPixels, FramebufferObjectIsDrawnTheOtherWay) {
   }
   EXPECT_GT(differ, 0u);
   // Orientation, not a different picture: a sanity bound, not a tolerance — far below one
-  // 8-bit level (1/255 ≈ 3.9e-3); measured 8.9e-6 (LLVMPIPE.md's FBO measurement: 1.2e-7 on
+  // 8-bit level (1/255 ≈ 3.9e-3); measured 8.9e-6 (docs/llvmpipe.md's FBO measurement: 1.2e-7 on
   // one triangle, more here through pow's approximation at the highlight).
   EXPECT_LT(worst, 1e-4f);
   std::cout << differ << " of " << osmesaFloat.pixels.size()

@@ -4,10 +4,10 @@
 // xvfb-run.
 #include "gl/backend.h"
 #include "gl/driver.h"
-#include "gl/window/window_app.h"
 #include "image/image.h"
 #include "scene/load.h"
 #include "scene/prepared.h"
+#include "window/window_app.h"
 
 #include <gtest/gtest.h>
 

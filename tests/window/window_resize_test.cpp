@@ -1,8 +1,8 @@
 // The window with its UI survives being resized (down to 1×1 and back) and iconified, and
 // editing while the scene renders behind the UI, without a GL error in either context.
 // Runs under xvfb-run.
-#include "gl/window/window_app.h"
 #include "scene/load.h"
+#include "window/window_app.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,87 @@
+#include "verify/scene_stability.h"
+
+#include "verify/stability/evaluate.h"
+#include "verify/stability/gl_run.h"
+#include "verify/stability/verdict.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace lightlab::verify {
+
+SceneStabilityChecks::SceneStabilityChecks(std::string expectedFile)
+    : expectedFile_(std::move(expectedFile)) {}
+
+SceneStabilityChecks::~SceneStabilityChecks() = default;
+
+void SceneStabilityChecks::start() {
+  started_ = true;
+  cases_ = stability::stabilityCases();
+  if (!expectedFile_.empty()) {
+    std::ifstream in(expectedFile_, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    std::string error;
+    if (!in || !stability::parseExpectedStability(text.str(), expectedFile_, expected_, error)) {
+      setupError_ = "known stability deviations " + expectedFile_ + ": " +
+                    (error.empty() ? "cannot read" : error);
+      return;
+    }
+  }
+  gl::BackendOptions options;
+  options.kind = gl::BackendKind::OSMesa;
+  options.driver = std::getenv("GALLIUM_DRIVER") ? std::getenv("GALLIUM_DRIVER") : "llvmpipe";
+  options.width = options.height = 1;
+  options.format = gl::PixelFormat::RGBA32F;
+  gl::BackendResult created = gl::createBackend(options);
+  if (!created.backend) {
+    setupError_ = "a 1x1 GL context for the stability cases: " + created.error;
+    return;
+  }
+  // softpipe crashes in feedback mode (docs/stability.md): the probe levels only.
+  feedback_ = created.backend->info().renderer.rfind("softpipe", 0) != 0;
+  backend_ = std::move(created.backend);
+}
+
+compare::SceneStability SceneStabilityChecks::forScene(const scene::Scene& scene) {
+  if (!started_) start();
+  compare::SceneStability out;
+  out.run = true;
+  const scene::LightingKey key = scene.key();
+  out.features = stability::keyFeatures(key);
+  if (!setupError_.empty()) {
+    out.error = setupError_;
+    return out;
+  }
+  const bool onLlvmpipe = feedback_;
+  for (const std::string& name : stability::stabilityCasesFor(key)) {
+    auto done = judged_.find(name);
+    if (done == judged_.end()) {
+      auto c = std::find_if(cases_.begin(), cases_.end(),
+                            [&](const stability::Case& x) { return x.name == name; });
+      if (c == cases_.end()) continue;
+      stability::GlCaseRun run = stability::runCaseOnGl(*backend_, *c, feedback_);
+      const stability::CaseResult r =
+          onLlvmpipe ? stability::judge(*c, stability::evaluateCase(*c), std::move(run), {})
+                     : stability::judge(*c, stability::evaluateCase(*c), {}, std::move(run));
+      compare::StabilityCheck check;
+      check.name = c->name;
+      check.family = stability::familyName(c->family);
+      check.what = c->what;
+      check.verdict = stability::verdictName(r.verdict);
+      check.why = r.why;
+      for (std::size_t k = 0; k < stability::kRenderers; ++k)
+        if (stability::isGl(stability::Renderer(k)) && r.renderers[k].run)
+          check.worstRatio = std::max(check.worstRatio, r.renderers[k].maxRatio);
+      check.known = stability::isListed(expected_, c->name);
+      done = judged_.emplace(name, std::move(check)).first;
+    }
+    out.checks.push_back(done->second);
+  }
+  return out;
+}
+
+}  // namespace lightlab::verify
