@@ -7,9 +7,19 @@ add_custom_command(OUTPUT ${embedded}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_scenes.cmake
   DEPENDS ${gallery_scenes} ${CMAKE_CURRENT_SOURCE_DIR}/embed_scenes.cmake
   COMMENT "Embedding the gallery scenes")
+set(deviation_lists ${PROJECT_SOURCE_DIR}/tests/expected_deviations.json
+  ${PROJECT_SOURCE_DIR}/tests/expected_stability.json)
+set(embedded_lists ${CMAKE_CURRENT_BINARY_DIR}/embedded_lists.cpp)
+string(REPLACE ";" "|" deviation_lists_arg "${deviation_lists}")
+add_custom_command(OUTPUT ${embedded_lists}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${embedded_lists} -DFILES=${deviation_lists_arg}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_lists.cmake
+  DEPENDS ${deviation_lists} ${CMAKE_CURRENT_SOURCE_DIR}/embed_lists.cmake
+  COMMENT "Embedding the lists of known deviations" VERBATIM)
 
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(lightlab main.cpp common.cpp process.cpp builtin_scenes.cpp ${command_sources} ${embedded})
+add_executable(lightlab main.cpp common.cpp process.cpp builtin_scenes.cpp ${command_sources} ${embedded}
+  ${embedded_lists})
 target_include_directories(lightlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(lightlab PRIVATE LIGHTLAB_VERSION="${PROJECT_VERSION}"
   LIGHTLAB_COMMIT="${LIGHTLAB_COMMIT}")

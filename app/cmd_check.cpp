@@ -41,6 +41,7 @@ int runCheck(const CheckArgs& a) {
 
 Runner addCheck(CLI::App& cmd) {
   auto a = std::make_shared<CheckArgs>();
+  cmd.footer("Exit status: 0 every file is a valid scene; 2 one is not (file:line:col: why).");
   cmd.add_option("scenes", a->scenes, "scene files (or built-in names)")->required();
   cmd.add_flag("-q,--quiet", a->quiet, "print only errors");
   return [a] { return runCheck(*a); };

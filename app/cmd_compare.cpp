@@ -57,8 +57,15 @@ int runCompare(const CompareArgs& a) {
   compare::SceneResult c = verify::compareScene(*scene, o);
   c.sceneHash = sceneHash(text);
   if (!a.noStability && c.exitCode != kExitEnvironment && scene::glRefusals(*scene).empty()) {
-    verify::SceneStabilityChecks checks(a.stabilityExpected.empty() ? defaultStabilityExpectedFile()
-                                                                    : a.stabilityExpected);
+    const std::string listName =
+        a.stabilityExpected.empty() ? defaultStabilityExpectedFile() : a.stabilityExpected;
+    std::string listText, error;
+    if (!readListText(listName, listText, error)) {
+      std::cerr << "lightlab compare: error: --stability-expected " << listName << ": " << error
+                << "\n";
+      return kExitBadInput;
+    }
+    verify::SceneStabilityChecks checks(listName, listText);
     c.stability = checks.forScene(*scene);
     // A deviation GL makes in this scene's regime that no known-deviation entry explains.
     if (c.stability.unexpectedDeviations() > 0 && c.exitCode == kExitOk) c.exitCode = kExitFailed;
@@ -91,7 +98,8 @@ Runner addCompare(CLI::App& cmd) {
   cmd.add_flag("--no-stability", a->noStability,
                "leave out the stability cases that concern the scene (lightlab stability)");
   cmd.add_option("--stability-expected", a->stabilityExpected,
-                 "known stability deviations (default: tests/expected_stability.json)");
+                 "known stability deviations (default: the built-in copy of "
+                 "tests/expected_stability.json)");
   cmd.add_option("--probe-child-in", a->probeIn)->group("");
   cmd.add_option("--probe-child-out", a->probeOut)->group("");
   cmd.add_option("--probe-chunk", a->probeChunk)->check(CLI::PositiveNumber)->group("");

@@ -24,29 +24,24 @@ struct ConformArgs {
   std::string report = "conform", expected, baseline, junit, driver = "llvmpipe", size;
   std::vector<std::string> levels;
   int threads = 0;
-  bool noSoftpipe = false, noStability = false;
+  bool noSoftpipe = false, noStability = false, noExpected = false;
   std::string stabilityExpected;
 };
-
-bool readFile(const std::string& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  text = ss.str();
-  return true;
-}
 
 int runConform(const ConformArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   compare::ConformReport report;
-  if (!a.expected.empty()) {
+  const std::string expectedName =
+      a.noExpected
+          ? ""
+          : (a.expected.empty() ? builtinListName("expected_deviations.json") : a.expected);
+  if (!expectedName.empty()) {
     std::string text, error;
-    if (!readFile(a.expected, text)) {
-      std::cerr << "lightlab conform: error: --expected " << a.expected << ": cannot read\n";
+    if (!readListText(expectedName, text, error)) {
+      std::cerr << "lightlab conform: error: --expected " << expectedName << ": " << error << "\n";
       return kExitBadInput;
     }
-    if (!compare::parseExpected(text, a.expected, report.expected, error)) {
+    if (!compare::parseExpected(text, expectedName, report.expected, error)) {
       std::cerr << "lightlab conform: error: " << error << "\n";
       return kExitBadInput;
     }
@@ -54,7 +49,7 @@ int runConform(const ConformArgs& a) {
   nlohmann::json baseline;
   if (!a.baseline.empty()) {
     std::string text;
-    if (!readFile(a.baseline, text)) {
+    if (!readTextFile(a.baseline, text)) {
       std::cerr << "lightlab conform: error: --baseline " << a.baseline << ": cannot read\n";
       return kExitBadInput;
     }
@@ -80,7 +75,7 @@ int runConform(const ConformArgs& a) {
   std::error_code ec;
   fs::create_directories(a.report, ec);
   if (ec || !fs::is_directory(a.report)) {
-    std::cerr << "lightlab conform: error: --report " << a.report << ": cannot create ("
+    std::cerr << "lightlab conform: error: --out " << a.report << ": cannot create ("
               << ec.message() << ")\n";
     return kExitBadInput;
   }
@@ -99,10 +94,20 @@ int runConform(const ConformArgs& a) {
   if (a.threads > 0) ::setenv("LP_NUM_THREADS", std::to_string(a.threads).c_str(), 1);
   selectDriver(a.driver);
   Progress progress("conform", scenes.size());
-  verify::SceneStabilityChecks stabilityChecks(
+  const std::string stabilityName =
       a.noStability
           ? ""
-          : (a.stabilityExpected.empty() ? defaultStabilityExpectedFile() : a.stabilityExpected));
+          : (a.stabilityExpected.empty() ? defaultStabilityExpectedFile() : a.stabilityExpected);
+  std::string stabilityText;
+  if (!stabilityName.empty()) {
+    std::string error;
+    if (!readListText(stabilityName, stabilityText, error)) {
+      std::cerr << "lightlab conform: error: --stability-expected " << stabilityName << ": "
+                << error << "\n";
+      return kExitBadInput;
+    }
+  }
+  verify::SceneStabilityChecks stabilityChecks(stabilityName, stabilityText);
   for (const auto& [s, text] : scenes) {
     progress.step(s.name);
     compare::SceneResult r = verify::compareScene(s, o);
@@ -154,11 +159,17 @@ int runConform(const ConformArgs& a) {
 
 Runner addConform(CLI::App& cmd) {
   auto a = std::make_shared<ConformArgs>();
-  cmd.footer("Exit status: 0 when every disagreement is explained by --expected, 1 otherwise.");
+  cmd.footer(
+      "Exit status: 0 every disagreement is explained by the known deviations (--expected); 1 a "
+      "disagreement or a stability deviation they do not explain; 2 bad usage, scene, list or "
+      "output folder; 3 environment (no GL context).");
   cmd.add_option("scenes", a->scenes, "scene files or built-in names (default: the gallery)");
-  cmd.add_option("-r,--report", a->report, "report directory")->capture_default_str();
+  cmd.add_option("-o,--out,-r,--report", a->report, "report directory (--report: the older name)")
+      ->capture_default_str();
   cmd.add_option("--expected", a->expected,
-                 "JSON list of known GL deviations (tests/expected_deviations.json)");
+                 "JSON list of known GL deviations (default: the built-in copy of "
+                 "tests/expected_deviations.json)");
+  cmd.add_flag("--no-expected", a->noExpected, "no known deviations: every disagreement fails");
   cmd.add_option("--baseline", a->baseline, "an earlier conform.json: report what changed");
   cmd.add_option("--junit", a->junit, "also write a JUnit XML file");
   cmd.add_option("--level", a->levels,
@@ -168,7 +179,8 @@ Runner addConform(CLI::App& cmd) {
   cmd.add_flag("--no-stability", a->noStability,
                "leave out the stability cases that concern each scene (lightlab stability)");
   cmd.add_option("--stability-expected", a->stabilityExpected,
-                 "known stability deviations (default: tests/expected_stability.json)");
+                 "known stability deviations (default: the built-in copy of "
+                 "tests/expected_stability.json)");
   cmd.add_option("--threads", a->threads, "llvmpipe threads (LP_NUM_THREADS); 0: all cores");
   cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}))

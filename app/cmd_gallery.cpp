@@ -196,6 +196,9 @@ int runGallery(const GalleryArgs& a) {
 
 Runner addGallery(CLI::App& cmd) {
   auto a = std::make_shared<GalleryArgs>();
+  cmd.footer(
+      "Exit status: 0 every scene rendered and written; 1 a scene failed to render or write; 2 "
+      "bad usage or output folder; 3 environment (no GL context).");
   cmd.add_option("-o,--out", a->out, "output directory")->capture_default_str();
   cmd.add_option("--size", a->size, "image size WxH for every scene (default: each scene's)");
   cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")

@@ -112,8 +112,12 @@ int runRender(const RenderArgs& a) {
 
 Runner addRender(CLI::App& cmd) {
   auto a = std::make_shared<RenderArgs>();
+  cmd.footer(
+      "Exit status: 0 the image was written; 1 the render failed; 2 bad usage, scene or output "
+      "path; 3 environment (no GL context, no image module for .exr).");
   cmd.add_option("scene", a->scene, "scene file or built-in scene name")->required();
-  cmd.add_option("-o,--output", a->output, "output image: .png (RGBA8 render) or .exr (RGBA32F)")
+  cmd.add_option("-o,--out,--output", a->output,
+                 "output image: .png (RGBA8 render) or .exr (RGBA32F)")
       ->required();
   cmd.add_option("--renderer", a->renderer,
                  "gl: genuine OpenGL; reference: the CPU pipeline (also renders target = "

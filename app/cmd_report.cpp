@@ -130,18 +130,17 @@ std::string stageScope(const std::string& name) {
 int runReport(const ReportArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   const std::string date = utcNow();
-  for (const std::string* f : {&a.expected, &a.stabilityExpected}) {
-    std::error_code ec;
-    if (!f->empty() && !fs::is_regular_file(*f, ec)) {
-      std::cerr << "lightlab report: error: " << *f << ": no such file\n";
+  const std::string expected =
+      a.expected.empty() ? builtinListName("expected_deviations.json") : a.expected;
+  const std::string stabilityExpected =
+      a.stabilityExpected.empty() ? defaultStabilityExpectedFile() : a.stabilityExpected;
+  for (const std::string* f : {&expected, &stabilityExpected}) {  // before an hour of work
+    std::string text, error;
+    if (!readListText(*f, text, error)) {
+      std::cerr << "lightlab report: error: " << *f << ": " << error << "\n";
       return kExitBadInput;
     }
   }
-  const std::string expected =
-      a.expected.empty() ? checkedInListFile("expected_deviations.json") : a.expected;
-  const std::string stabilityExpected = a.stabilityExpected.empty()
-                                            ? checkedInListFile("expected_stability.json")
-                                            : a.stabilityExpected;
   const fs::path out = a.out;
   std::error_code ec;
   fs::create_directories(out / "logs", ec);
@@ -161,20 +160,20 @@ int runReport(const ReportArgs& a) {
       st.args = {"gallery", "--out", dir};
       if (a.quick) st.args.insert(st.args.end(), {"--size", "128x128"});
     } else if (name == "conform") {
-      st.args = {"conform", "--report", dir};
+      st.args = {"conform", "--out", dir};
       st.jsonFile = "conform.json";
       if (!expected.empty()) st.args.insert(st.args.end(), {"--expected", expected});
       if (!stabilityExpected.empty())  // the stability cases each scene's page shows
         st.args.insert(st.args.end(), {"--stability-expected", stabilityExpected});
       if (a.quick) st.args.insert(st.args.end(), {"--size", "128x128"});
     } else if (name == "study") {
-      st.args = {"study", "--report", dir};
+      st.args = {"study", "--out", dir};
       st.jsonFile = "study.json";
       if (a.quick)
         st.args.insert(st.args.end(), {"--size", "128x128", "--no-softpipe", "--runs", "1",
                                        "--slices", "8,16,32", "--shading-size", "64"});
     } else {
-      st.args = {"stability", "--report", dir};
+      st.args = {"stability", "--out", dir};
       st.jsonFile = "stability.json";
       if (!stabilityExpected.empty())
         st.args.insert(st.args.end(), {"--expected", stabilityExpected});
@@ -259,11 +258,11 @@ Runner addReport(CLI::App& cmd) {
       ->check(CLI::IsMember(kStages))
       ->delimiter(',');
   cmd.add_option("--expected", a->expected,
-                 "known GL deviations for conform (default: tests/expected_deviations.json when "
-                 "found)");
+                 "known GL deviations for conform (default: the built-in copy of "
+                 "tests/expected_deviations.json)");
   cmd.add_option("--stability-expected", a->stabilityExpected,
-                 "known deviations for stability (default: tests/expected_stability.json when "
-                 "found)");
+                 "known deviations for stability (default: the built-in copy of "
+                 "tests/expected_stability.json)");
   return [a] { return runReport(*a); };
 }
 

@@ -198,15 +198,6 @@ DriverRun runDriver(const StabilityArgs& a, const std::string& driver, std::size
   return out;
 }
 
-bool readFile(const std::string& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  text = ss.str();
-  return true;
-}
-
 // The reproduction of a deviation: the deciding finding's probe on its driver, in a fresh
 // context (a child process), the C program compiled and run when a C compiler is there.
 std::optional<ReproductionFiles> writeReproduction(const StabilityArgs& a, const CaseResult& r) {
@@ -300,8 +291,9 @@ int runStability(const StabilityArgs& a) {
       a.noExpected ? "" : (a.expected.empty() ? defaultStabilityExpectedFile() : a.expected);
   if (!expectedFile.empty()) {
     std::string text, error;
-    if (!readFile(expectedFile, text)) {
-      std::cerr << "lightlab stability: error: --expected " << expectedFile << ": cannot read\n";
+    if (!readListText(expectedFile, text, error)) {
+      std::cerr << "lightlab stability: error: --expected " << expectedFile << ": " << error
+                << "\n";
       return kExitBadInput;
     }
     if (!parseExpectedStability(text, expectedFile, expected, error)) {
@@ -312,7 +304,7 @@ int runStability(const StabilityArgs& a) {
   std::error_code ec;
   fs::create_directories(a.report, ec);
   if (ec) {
-    std::cerr << "lightlab stability: error: --report " << a.report << ": " << ec.message() << "\n";
+    std::cerr << "lightlab stability: error: --out " << a.report << ": " << ec.message() << "\n";
     return kExitBadInput;
   }
 
@@ -407,12 +399,13 @@ int runStability(const StabilityArgs& a) {
 
 Runner addStability(CLI::App& cmd) {
   auto a = std::make_shared<StabilityArgs>();
-  cmd.add_option("--report", a->report, "output folder (index.html, stability.json, repro/)")
+  cmd.add_option("-o,--out,-r,--report", a->report,
+                 "output folder (index.html, stability.json, repro/; --report: the older name)")
       ->capture_default_str();
   cmd.add_option("--seed", a->seed, "seed of each case's random probes")->capture_default_str();
   cmd.add_option("--filter", a->filters, "only the cases whose name contains NAME (repeatable)");
   cmd.add_option("--expected", a->expected,
-                 "known deviations (default: tests/expected_stability.json when found)");
+                 "known deviations (default: the built-in copy of tests/expected_stability.json)");
   cmd.add_flag("--no-expected", a->noExpected, "every deviation is unexpected");
   cmd.add_flag("--list", a->list, "list the cases and exit");
   cmd.add_option("--drivers", a->drivers, "GL drivers to run (default llvmpipe softpipe)")

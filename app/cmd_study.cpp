@@ -169,7 +169,7 @@ int runStudy(const StudyArgs& a) {
   std::error_code ec;
   fs::create_directories(a.report, ec);
   if (ec || !fs::is_directory(a.report)) {
-    std::cerr << "lightlab study: error: --report " << a.report << ": cannot create the directory ("
+    std::cerr << "lightlab study: error: --out " << a.report << ": cannot create the directory ("
               << ec.message() << ")\n";
     return kExitBadInput;
   }
@@ -244,8 +244,12 @@ int runStudy(const StudyArgs& a) {
 
 Runner addStudy(CLI::App& cmd) {
   auto a = std::make_shared<StudyArgs>();
+  cmd.footer(
+      "Exit status: 0 every measurement was made; 1 one failed (the page says which); 2 bad "
+      "usage, scene or output folder.");
   cmd.add_option("scenes", a->scenes, "scene files or built-in names (default: the gallery)");
-  cmd.add_option("-r,--report", a->report, "report directory")->capture_default_str();
+  cmd.add_option("-o,--out,-r,--report", a->report, "report directory (--report: the older name)")
+      ->capture_default_str();
   cmd.add_option("--runs", a->runs, "frames timed after the first (the median is reported)")
       ->capture_default_str();
   cmd.add_option("--threads", a->threads, "the reference's threads (0: every core)")

@@ -75,7 +75,7 @@ Runner addTrace(CLI::App& cmd) {
       "The program compiles with `cc prog.c -lOSMesa -lm` and writes the same image as a "
       "binary PPM (argv[1], default out.ppm).");
   cmd.add_option("scene", a->scene, "scene file or built-in scene name")->required();
-  cmd.add_option("-o,--output", a->output, "write the program here (default: stdout)");
+  cmd.add_option("-o,--out,--output", a->output, "write the program here (default: stdout)");
   cmd.add_option("--size", a->size, "image size WxH (default: the scene's)");
   cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}))

@@ -2,6 +2,7 @@
 
 #include "process.h"
 
+#include "builtin_lists.h"
 #include "builtin_scenes.h"
 
 #include <unistd.h>
@@ -104,19 +105,44 @@ verify::ProbeChildRunner probeChildProcess() {
   };
 }
 
-std::string checkedInListFile(const std::string& name) {
-  std::vector<std::filesystem::path> candidates{std::filesystem::path("tests") / name};
-  const std::filesystem::path self = selfPath();
-  if (!self.empty())
-    candidates.push_back(self.parent_path().parent_path().parent_path() / "tests" / name);
-  for (const auto& p : candidates) {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(p, ec)) return p.string();
-  }
-  return "";
+std::string builtinListName(const std::string& file) {
+  return std::string(kBuiltinListPrefix) + file;
 }
 
-std::string defaultStabilityExpectedFile() { return checkedInListFile("expected_stability.json"); }
+std::string defaultStabilityExpectedFile() { return builtinListName("expected_stability.json"); }
+
+bool readTextFile(const std::string& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text = ss.str();
+  return !in.bad();
+}
+
+bool readListText(const std::string& name, std::string& text, std::string& error) {
+  if (name.rfind(kBuiltinListPrefix, 0) == 0) {
+    const char* builtin = builtinList(std::string_view(name).substr(kBuiltinListPrefix.size()));
+    if (!builtin) {
+      error = "no built-in list '" + name + "' (there are " +
+              builtinListName("expected_deviations.json") + " and " +
+              defaultStabilityExpectedFile() + ")";
+      return false;
+    }
+    text = builtin;
+    return true;
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(name, ec)) {
+    error = std::filesystem::exists(name, ec) ? "not a regular file" : "no such file";
+    return false;
+  }
+  if (!readTextFile(name, text)) {
+    error = "cannot read";
+    return false;
+  }
+  return true;
+}
 
 std::string sceneHash(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;

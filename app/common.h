@@ -53,12 +53,17 @@ std::string selfPath();
 // The probe level's other driver: this program again, `compare SCENE --probe-child-in …` with
 // GALLIUM_DRIVER set, its stdout discarded (verify::CompareOptions::probeChild).
 verify::ProbeChildRunner probeChildProcess();
-// A list checked in under tests/ (expected_deviations.json, expected_stability.json): from the
-// current directory, else from the source tree the binary was built in (build-<x>/app/lightlab);
-// "" when neither has it.
-std::string checkedInListFile(const std::string& name);
-// tests/expected_stability.json, found so; "" when there is none.
+// A list of known deviations checked in under tests/ (expected_deviations.json,
+// expected_stability.json) as the binary carries it: "built-in:tests/NAME" (builtin_lists.h),
+// the same wherever the binary runs.
+std::string builtinListName(const std::string& file);
+// "built-in:tests/expected_stability.json".
 std::string defaultStabilityExpectedFile();
+// The text of a list named so (built-in) or of a file. False with `error` saying why
+// ("no such file", "no built-in list 'X'").
+bool readListText(const std::string& name, std::string& text, std::string& error);
+// The whole of a file; false when it cannot be opened.
+bool readTextFile(const std::string& path, std::string& text);
 
 // 64-bit FNV-1a of a scene's source, hex: identifies the scene in reports.
 std::string sceneHash(const std::string& text);

@@ -4,8 +4,63 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scene/load.h"
+
+#include <cstdlib>
 #include <iostream>
 #include <new>
+#include <string_view>
+
+namespace {
+
+// The options `sub` knows, as written on a command line ("--out", "-o").
+std::vector<std::string> optionNames(const CLI::App& sub) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : sub.get_options()) {
+    for (const auto& l : o->get_lnames()) names.push_back("--" + l);
+    for (const auto& s : o->get_snames()) names.push_back("-" + s);
+  }
+  return names;
+}
+
+bool isNumber(const std::string& s) {
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return end && end != s.c_str() && *end == '\0';
+}
+
+// For an argument the command does not know: "unknown option '--outt' (did you mean '--out'?)".
+// Empty when every option on the line is known to the command that was named.
+std::string unknownOptions(const std::vector<std::pair<CLI::App*, lightlab::app::Runner>>& commands,
+                           int argc, char** argv) {
+  const CLI::App* sub = nullptr;
+  int first = 1;
+  for (; first < argc && !sub; ++first)
+    for (const auto& c : commands)
+      if (c.first->get_name() == argv[first]) sub = c.first;
+  if (!sub) return "";
+  const std::vector<std::string> names = optionNames(*sub);
+  std::vector<std::string_view> known(names.begin(), names.end());
+  std::string out;
+  for (int i = first; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() < 2 || arg[0] != '-' || isNumber(arg)) continue;
+    if (const auto eq = arg.find('='); eq != std::string::npos) arg.resize(eq);
+    if (arg == "--help" || arg == "-h") continue;
+    bool found = false;
+    for (const auto& n : names) found = found || n == arg;
+    if (found) continue;
+    out += "lightlab " + sub->get_name() + ": error: unknown option '" + arg + "'";
+    if (const auto near = lightlab::scene::closestName(arg, known))
+      out += " (did you mean '" + std::string(*near) + "'?)";
+    out += "\n";
+  }
+  if (!out.empty()) out += "(lightlab " + sub->get_name() + " --help lists its options)\n";
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace lightlab::app;
@@ -47,6 +102,17 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // An option the command does not know comes first, whatever else is wrong with the line
+    // (CLI11 reports a missing required argument before an unexpected one).
+    if (!dynamic_cast<const CLI::CallForHelp*>(&e) &&
+        !dynamic_cast<const CLI::CallForAllHelp*>(&e) &&
+        !dynamic_cast<const CLI::CallForVersion*>(&e)) {
+      const std::string unknown = unknownOptions(commands, argc, argv);
+      if (!unknown.empty()) {
+        std::cerr << unknown;
+        return kExitBadInput;
+      }
+    }
     int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }

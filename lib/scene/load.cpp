@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -78,6 +80,128 @@ std::string child(const std::string& path, std::string_view key) {
 
 std::string element(const std::string& path, std::size_t index) {
   return path + "[" + std::to_string(index) + "]";
+}
+
+// A `[` that the text never closes before line `errorLine`: toml++ reports it where the next
+// line starts (the array may go on there), at 24:1 for a `]` missing on line 23. Found by a
+// scan that skips strings and comments and follows the table headers, so that the diagnostic
+// can point at the line where the `]` is missing, with the key's path.
+struct Unclosed {
+  std::size_t line = 0, column = 0;  // where the `[` is (1-based)
+  std::size_t endColumn = 0;         // just after the last character of that line's content
+  std::string path;                  // "lights[0].position", or the header's table "lights"
+  bool header = false;               // a table header ("[lights" without its "]")
+};
+
+std::optional<Unclosed> unclosedBracket(std::string_view text, std::size_t errorLine) {
+  struct Open {
+    Unclosed where;
+  };
+  std::vector<Open> open;
+  std::string table;                               // the table the current header opened
+  std::map<std::string, std::size_t> arrayTables;  // [[name]] seen so far, per name
+  std::size_t line = 1;
+  std::size_t pos = 0;
+  std::size_t errorPos = std::string_view::npos;
+  while (pos < text.size() && line <= errorLine) {
+    const std::size_t eol = std::min(text.find('\n', pos), text.size());
+    const std::string_view l = text.substr(pos, eol - pos);
+    if (line == errorLine) {  // only a header left open on the line toml++ stopped on
+      errorPos = pos;
+      if (!open.empty()) break;
+    }
+    // The content's end: the line without its comment and trailing blanks (strings aside).
+    std::size_t end = 0;
+    bool inString = false;
+    char quote = 0;
+    std::size_t keyStart = std::string_view::npos;
+    std::string key;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      const char c = l[i];
+      if (inString) {
+        if (c == '\\' && quote == '"')
+          ++i;
+        else if (c == quote)
+          inString = false;
+        end = i + 1;
+        continue;
+      }
+      if (c == '#') break;
+      if (c == '"' || c == '\'') {
+        inString = true;
+        quote = c;
+      } else if (c == '[') {
+        if (open.empty() && l.find_first_not_of(" \t") == i) {  // a table header
+          const bool arrayOfTables = i + 1 < l.size() && l[i + 1] == '[';
+          const std::size_t close = l.find(']', i);
+          std::string name(l.substr(
+              i + (arrayOfTables ? 2 : 1),
+              (close == std::string_view::npos ? l.size() : close) - i - (arrayOfTables ? 2 : 1)));
+          if (const std::size_t hash = name.find('#'); hash != std::string::npos) name.resize(hash);
+          while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.pop_back();
+          while (!name.empty() && (name.front() == ' ' || name.front() == '\t')) name.erase(0, 1);
+          if (close == std::string_view::npos) {
+            Unclosed u;
+            u.line = line;
+            u.column = i + 1;
+            u.endColumn = i + 1 + (arrayOfTables ? 2 : 1) + name.size();
+            u.path = name;
+            u.header = true;
+            return u;
+          }
+          table = arrayOfTables ? element(name, arrayTables[name]++) : name;
+          i = close;
+          end = i + 1;
+          continue;
+        }
+        if (line == errorLine) continue;  // toml++ saw this line: its own message stands
+        Unclosed u;
+        u.line = line;
+        u.column = i + 1;
+        if (open.empty()) {
+          if (keyStart != std::string_view::npos) {
+            key = std::string(l.substr(keyStart, i - keyStart));
+            if (const std::size_t eq = key.find('='); eq != std::string::npos) key.resize(eq);
+            while (!key.empty() && (key.back() == ' ' || key.back() == '\t')) key.pop_back();
+          }
+          u.path = child(table, key);
+        } else {
+          u.path = open.back().where.path;
+        }
+        open.push_back({u});
+      } else if (c == ']') {
+        if (!open.empty()) open.pop_back();
+      } else if (keyStart == std::string_view::npos && c != ' ' && c != '\t' && open.empty()) {
+        keyStart = i;
+      }
+      if (c != ' ' && c != '\t') end = i + 1;
+    }
+    if (!open.empty() && open.back().where.line == line) {
+      for (auto& o : open)
+        if (o.where.line == line) o.where.endColumn = end + 1;
+    }
+    pos = eol + 1;
+    ++line;
+  }
+  if (open.empty() || errorPos == std::string_view::npos) return std::nullopt;
+  // Only where the line toml++ stopped on starts what no array can hold — a key's assignment
+  // or a table header — is the `]` missing; an array that goes on over lines is not.
+  std::string_view next =
+      text.substr(errorPos, std::min(text.find('\n', errorPos), text.size()) - errorPos);
+  const std::size_t first = next.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return std::nullopt;
+  next.remove_prefix(first);
+  const bool header = next.size() > 1 && next[0] == '[' &&
+                      (std::isalpha(static_cast<unsigned char>(next[1])) || next[1] == '[');
+  std::size_t k = 0;
+  while (k < next.size() && (std::isalnum(static_cast<unsigned char>(next[k])) || next[k] == '_' ||
+                             next[k] == '-' || next[k] == '.'))
+    ++k;
+  const std::size_t eq = next.find_first_not_of(" \t", k);
+  const bool assignment = k > 0 && !std::isdigit(static_cast<unsigned char>(next[0])) &&
+                          eq != std::string_view::npos && next[eq] == '=';
+  if (!header && !assignment) return std::nullopt;
+  return open.front().where;
 }
 
 // Levenshtein distance, case-insensitive, for "did you mean".
@@ -1320,7 +1444,19 @@ LoadResult parseScene(std::string_view text, const std::string& fileName) {
                    "count = N inside [grids." + std::string(axis) + "])";
       }
     }
-    loader.error(e.source().begin, "", std::move(message));
+    // A `[` left open on an earlier line: say so where the `]` is missing, with the key path.
+    if (const auto u = unclosedBracket(text, e.source().begin.line)) {
+      toml::source_position at{static_cast<toml::source_index>(u->line),
+                               static_cast<toml::source_index>(u->endColumn)};
+      message = u->header ? "missing ']' closing the table header '[" + u->path + "'"
+                          : "missing ']': the array opened at " + std::to_string(u->line) + ":" +
+                                std::to_string(u->column) + " is not closed (toml++ stopped at " +
+                                std::to_string(e.source().begin.line) + ":" +
+                                std::to_string(e.source().begin.column) + ": " + message + ")";
+      loader.error(at, u->header ? "" : u->path, std::move(message));
+    } else {
+      loader.error(e.source().begin, "", std::move(message));
+    }
     result.diagnostics = loader.takeDiagnostics();
     return result;
   }

@@ -7,27 +7,21 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace lightlab::verify {
 
-SceneStabilityChecks::SceneStabilityChecks(std::string expectedFile)
-    : expectedFile_(std::move(expectedFile)) {}
+SceneStabilityChecks::SceneStabilityChecks(std::string expectedName, std::string expectedText)
+    : expectedName_(std::move(expectedName)), expectedText_(std::move(expectedText)) {}
 
 SceneStabilityChecks::~SceneStabilityChecks() = default;
 
 void SceneStabilityChecks::start() {
   started_ = true;
   cases_ = stability::stabilityCases();
-  if (!expectedFile_.empty()) {
-    std::ifstream in(expectedFile_, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
+  if (!expectedName_.empty()) {
     std::string error;
-    if (!in || !stability::parseExpectedStability(text.str(), expectedFile_, expected_, error)) {
-      setupError_ = "known stability deviations " + expectedFile_ + ": " +
-                    (error.empty() ? "cannot read" : error);
+    if (!stability::parseExpectedStability(expectedText_, expectedName_, expected_, error)) {
+      setupError_ = "known stability deviations " + expectedName_ + ": " + error;
       return;
     }
   }

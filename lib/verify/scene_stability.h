@@ -22,15 +22,16 @@ namespace lightlab::verify {
 
 class SceneStabilityChecks {
  public:
-  // `expectedFile`: the known stability deviations (tests/expected_stability.json), "" for
-  // none. A file that cannot be read or parsed is reported by the first forScene.
-  explicit SceneStabilityChecks(std::string expectedFile);
+  // `expectedName`, `expectedText`: the known stability deviations (the name the reports show,
+  // e.g. built-in:tests/expected_stability.json, and the list's JSON), "" for none. A list that
+  // cannot be parsed is reported by the first forScene.
+  SceneStabilityChecks(std::string expectedName, std::string expectedText);
   ~SceneStabilityChecks();
 
   compare::SceneStability forScene(const scene::Scene& scene);
 
  private:
-  std::string expectedFile_, setupError_;
+  std::string expectedName_, expectedText_, setupError_;
   bool started_ = false;
   std::vector<stability::Case> cases_;
   std::vector<stability::ExpectedDeviation> expected_;

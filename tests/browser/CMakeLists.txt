@@ -43,7 +43,7 @@ browser_pages(gallery ${gallery} PAGES index.html
 # The conformance report: its index and a scene's page.
 set(conform ${CMAKE_CURRENT_BINARY_DIR}/conform)
 browser_pages(conform ${conform} PAGES index.html ambient/index.html
-              COMMAND $<TARGET_FILE:lightlab> conform ambient lambert-kd --report ${conform}
+              COMMAND $<TARGET_FILE:lightlab> conform ambient lambert-kd --out ${conform}
                       --size 64x64 --expected ${PROJECT_SOURCE_DIR}/tests/expected_deviations.json)
 # The main job's report (--quick: small images, one timed run): its front page and every
 # stage's page under it.

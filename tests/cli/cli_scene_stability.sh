@@ -46,6 +46,15 @@ T
 run "$LIGHTLAB" compare shin0.toml --out c --level raster-float --no-softpipe
 grep -qP '^shininess-0-attenuated\tdeviation\tknown$' <<<"$(cases_of c/shin0/compare.json)" ||
   fail "shin0: shininess-0-attenuated is not a known deviation: $(cases_of c/shin0/compare.json)"
+# The known deviations travel with the binary: a copy of it elsewhere, run from a folder with
+# no tests/ beside it, still knows them (it once looked in ./tests and in ../../tests).
+mkdir -p elsewhere/a/b empty && cp "$LIGHTLAB" elsewhere/a/b/lightlab
+cd empty || exit 1
+run ../elsewhere/a/b/lightlab compare ../shin0.toml --out ../c2 --level raster-float --no-softpipe
+[ "$rc" -le 1 ] || fail "a copy of the binary elsewhere: exit $rc: $err"
+cd "$WORK" || exit 1
+grep -qP '^shininess-0-attenuated\tdeviation\tknown$' <<<"$(cases_of c2/shin0/compare.json)" ||
+  fail "a copy elsewhere: shininess-0-attenuated is not known: $(cases_of c2/shin0/compare.json)"
 echo '{"deviations": []}' >none.json
 expect 1 "$LIGHTLAB" compare shin0.toml --out c --level raster-float --no-softpipe \
   --stability-expected none.json

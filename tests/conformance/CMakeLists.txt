@@ -12,6 +12,6 @@ add_test(NAME cli.render_png COMMAND ${CMAKE_COMMAND} -DLL=${ll} -DOUT=${out}/re
 add_test(NAME cli.gallery COMMAND ${ll} gallery --out ${out}/gallery --size 128x128)
 set_tests_properties(cli.gallery PROPERTIES PASS_REGULAR_EXPRESSION "gallery: [0-9]+ scenes")
 
-add_test(NAME conformance.gallery COMMAND ${ll} conform --report ${out}/conform
+add_test(NAME conformance.gallery COMMAND ${ll} conform --out ${out}/conform
   --expected ${PROJECT_SOURCE_DIR}/tests/expected_deviations.json --junit ${out}/conform.xml)
 set_tests_properties(conformance.gallery PROPERTIES TIMEOUT 900)

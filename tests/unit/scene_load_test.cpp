@@ -417,5 +417,55 @@ TEST(SceneLoad, GalleryScenesLoad) {
   }
 }
 
+// A `]` missing at the end of a line: toml++ stops where the next line starts (3:1 here);
+// the diagnostic points at the end of the line that lacks it, with the key's path.
+TEST(SceneLoad, MissingBracketIsReportedWhereItIsMissingWithTheKeyPath) {
+  const char* text =
+      "[[lights]]\n"
+      "diffuse = [1.0, 0.5, 0.25\n"
+      "specular = [1.0, 1.0, 1.0]\n";
+  const LoadResult r = parseScene(text, "x.toml");
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(r.diagnostics.size(), 1u);
+  const Diagnostic& d = r.diagnostics[0];
+  EXPECT_EQ(d.line, 2);
+  EXPECT_EQ(d.column, 26);  // just after "0.25"
+  EXPECT_EQ(d.path, "lights[0].diffuse");
+  EXPECT_NE(d.message.find("missing ']': the array opened at 2:11 is not closed"),
+            std::string::npos)
+      << d.message;
+
+  // The second light of an array of tables, under a comment, with a table in between.
+  const char* second =
+      "[[lights]]\n"
+      "[[lights]]\n"
+      "position = [0.0, 1.0, 2.0, 1.0  # where\n"
+      "[[objects]]\n";
+  const LoadResult r2 = parseScene(second, "x.toml");
+  ASSERT_FALSE(r2.ok());
+  EXPECT_EQ(r2.diagnostics[0].line, 3);
+  EXPECT_EQ(r2.diagnostics[0].column, 31);
+  EXPECT_EQ(r2.diagnostics[0].path, "lights[1].position");
+
+  // A table header without its `]`.
+  const LoadResult r3 = parseScene("[[lights]]\n[objects.material\nshininess = 3\n", "x.toml");
+  ASSERT_FALSE(r3.ok());
+  EXPECT_EQ(r3.diagnostics[0].line, 2);
+  EXPECT_NE(
+      r3.diagnostics[0].message.find("missing ']' closing the table header '[objects.material'"),
+      std::string::npos)
+      << r3.diagnostics[0].message;
+}
+
+// An array that goes on over lines is TOML; an error inside it is not a missing `]`.
+TEST(SceneLoad, MultiLineArrayErrorIsNotAMissingBracket) {
+  const LoadResult r = parseScene("[[lights]]\ndiffuse = [\n  1.0, x,\n]\n", "x.toml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics[0].message.find("missing ']'"), std::string::npos)
+      << r.diagnostics[0].message;
+  EXPECT_EQ(r.diagnostics[0].line, 3);
+  EXPECT_TRUE(parseScene("[[lights]]\ndiffuse = [\n  1.0, 1.0,\n  1.0,\n]\n", "x.toml").ok());
+}
+
 }  // namespace
 }  // namespace lightlab::scene
