@@ -23,7 +23,7 @@ done
 packages=(cmake ninja-build g++ pkg-config git
   libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libglfw3-dev libglm-dev libopenimageio-dev libcli11-dev libtomlplusplus-dev
-  nlohmann-json3-dev libimgui-dev libstb-dev)
+  nlohmann-json3-dev libimgui-dev libstb-dev fonts-dejavu-core)
 test_packages=(libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth clang libclang-rt-14-dev
   chromium openimageio-tools)
 [ "$tests" = ON ] && packages+=("${test_packages[@]}")

@@ -5,16 +5,20 @@
 #include "builtin_scenes.h"
 #include "compare/report.h"
 #include "image/atomic_file.h"
+#include "image/label.h"
 #include "reference/models.h"
 #include "reference/renderer.h"
 #include "scene/mesh.h"
 #include "scene/prepared.h"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 namespace lightlab::app {
@@ -38,6 +42,206 @@ struct Entry {
   double seconds = 0;
   std::size_t triangles = 0;
 };
+
+// --- The labelled copy: each panel's label and the scene's title, drawn beside GL's pixels.
+
+// Three significant digits: a label to read, not the scene's exact value (the scene file has it).
+std::string number(float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, double(v), std::chars_format::general, 3);
+  return std::string(buf, r.ptr);
+}
+
+// A colour as one number when its r, g and b are equal (the lecture's grey coefficients), else
+// as (r, g, b).
+std::string colour(const glm::vec4& c) {
+  if (c.r == c.g && c.g == c.b) return number(c.r);
+  return "(" + number(c.r) + ", " + number(c.g) + ", " + number(c.b) + ")";
+}
+
+const char* specularName(scene::SpecularModel m) {
+  switch (m) {
+    case scene::SpecularModel::Phong:
+      return "Phong (R·V)ⁿ";
+    case scene::SpecularModel::TorranceSparrow:
+      return "Torrance–Sparrow";
+    case scene::SpecularModel::Blinn:
+      break;
+  }
+  return "Blinn (N·H)ⁿ";
+}
+
+const char* attenuationName(scene::AttenuationModel m) {
+  switch (m) {
+    case scene::AttenuationModel::InverseSquare:
+      return "1/d²";
+    case scene::AttenuationModel::Clamped:
+      return "clamped";
+    case scene::AttenuationModel::Observer:
+      return "1/(d0 + d)";
+    case scene::AttenuationModel::GL:
+      break;
+  }
+  return "GL";
+}
+
+// What one object is, key by key, in the order the label names them: the material, the
+// model, the lights it is lit by (spot, attenuation) and its tessellation.
+std::vector<std::pair<std::string, std::string>> describe(const scene::Scene& s, std::size_t i) {
+  const scene::Object& o = s.objects[i];
+  std::vector<std::pair<std::string, std::string>> d;
+  d.emplace_back("Ka", colour(o.front.ambient));
+  d.emplace_back("Kd", colour(o.front.diffuse));
+  d.emplace_back("Ks", colour(o.front.specular));
+  d.emplace_back("n", number(o.front.shininess));
+  d.emplace_back("Ke", colour(o.front.emission));
+  const scene::SpecularModel model = s.specularModelOf(i);
+  d.emplace_back("model", specularName(model));
+  if (model == scene::SpecularModel::TorranceSparrow) {
+    d.emplace_back("m", number(o.roughness));
+    d.emplace_back("η", number(o.refractiveIndex));
+  }
+  std::vector<int> lights;
+  if (o.lights)
+    lights = *o.lights;
+  else
+    for (std::size_t l = 0; l < s.lights.size(); ++l) lights.push_back(int(l));
+  auto perLight = [&](auto value) {
+    std::string joined;
+    for (int l : lights) {
+      if (l < 0 || std::size_t(l) >= s.lights.size()) continue;
+      if (!joined.empty()) joined += "/";
+      joined += value(std::size_t(l));
+    }
+    return joined;
+  };
+  d.emplace_back("cutoff", perLight([&](std::size_t l) {
+                   const scene::Light& L = s.lights[l];
+                   return L.isSpot() ? number(L.spotCutoff) + "°" : std::string("none");
+                 }));
+  d.emplace_back("exponent", perLight([&](std::size_t l) {
+                   return s.lights[l].isSpot() ? number(s.lights[l].spotExponent)
+                                               : std::string("–");
+                 }));
+  d.emplace_back("attenuation", perLight([&](std::size_t l) {
+                   const scene::Light& L = s.lights[l];
+                   const scene::AttenuationModel m = s.attenuationModelOf(l);
+                   if (m != scene::AttenuationModel::GL && m != scene::AttenuationModel::Clamped)
+                     return std::string(attenuationName(m));
+                   std::string k = "(" + number(L.attenuation.x) + ", " + number(L.attenuation.y) +
+                                   ", " + number(L.attenuation.z) + ")";
+                   return m == scene::AttenuationModel::Clamped ? "clamped " + k : k;
+                 }));
+  const scene::MeshSpec& m = o.mesh;
+  switch (m.kind) {
+    case scene::MeshKind::Sphere:
+    case scene::MeshKind::Cylinder:
+      d.emplace_back("slices × stacks",
+                     std::to_string(m.slices) + " × " + std::to_string(m.stacks));
+      break;
+    case scene::MeshKind::Torus:
+      d.emplace_back("sides × rings", std::to_string(m.sides) + " × " + std::to_string(m.rings));
+      break;
+    case scene::MeshKind::Plane:
+    case scene::MeshKind::Cube:
+      d.emplace_back("divisions", std::to_string(m.divisions));
+      break;
+  }
+  d.emplace_back("mesh", scene::meshKindName(m.kind));
+  return d;
+}
+
+// The panels of a picture: each object's box on screen (its vertices projected as GL does),
+// objects whose boxes overlap merged into one panel; each labelled with the keys whose values
+// differ from panel to panel. One panel, or panels alike: no labels.
+std::vector<image::PanelLabel> panelLabels(const scene::Scene& s,
+                                           const scene::PreparedScene& prepared) {
+  struct Panel {
+    image::PanelLabel box;
+    std::vector<std::size_t> objects;
+  };
+  std::vector<Panel> panels;
+  const int W = prepared.width, H = prepared.height;
+  for (std::size_t i = 0; i < prepared.objects.size(); ++i) {
+    const scene::PreparedObject& po = prepared.objects[i];
+    const glm::mat4 clipFromObject = prepared.clipFromEye * po.eyeFromObject;
+    float x0 = float(W), y0 = float(H), x1 = 0, y1 = 0;
+    bool any = false;
+    for (const glm::vec3& p : po.mesh->positions) {
+      const glm::vec4 c = clipFromObject * glm::vec4(p, 1.0f);
+      if (c.w <= 0.0f) continue;
+      const float wx = (c.x / c.w + 1.0f) * 0.5f * float(W);
+      const float wy = (1.0f - c.y / c.w) * 0.5f * float(H);
+      x0 = std::min(x0, wx), x1 = std::max(x1, wx), y0 = std::min(y0, wy), y1 = std::max(y1, wy);
+      any = true;
+    }
+    if (!any) continue;
+    image::PanelLabel b;
+    b.x0 = std::clamp(int(std::floor(x0)), 0, W);
+    b.y0 = std::clamp(int(std::floor(y0)), 0, H);
+    b.x1 = std::clamp(int(std::ceil(x1)), 0, W);
+    b.y1 = std::clamp(int(std::ceil(y1)), 0, H);
+    if (b.x0 >= b.x1 || b.y0 >= b.y1) continue;  // off screen
+    panels.push_back({b, {i}});
+  }
+  // Merge overlapping boxes until none overlap.
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t a = 0; a < panels.size() && !merged; ++a)
+      for (std::size_t b = a + 1; b < panels.size() && !merged; ++b) {
+        image::PanelLabel& A = panels[a].box;
+        const image::PanelLabel& B = panels[b].box;
+        if (A.x0 < B.x1 && B.x0 < A.x1 && A.y0 < B.y1 && B.y0 < A.y1) {
+          A.x0 = std::min(A.x0, B.x0), A.y0 = std::min(A.y0, B.y0);
+          A.x1 = std::max(A.x1, B.x1), A.y1 = std::max(A.y1, B.y1);
+          panels[a].objects.insert(panels[a].objects.end(), panels[b].objects.begin(),
+                                   panels[b].objects.end());
+          panels.erase(panels.begin() + std::ptrdiff_t(b));
+          merged = true;
+        }
+      }
+  }
+  if (panels.size() < 2) return {};
+  // Each panel's value of each key: its objects' distinct values, joined by " + ".
+  std::vector<std::string> keys;
+  std::vector<std::map<std::string, std::string>> values(panels.size());
+  for (std::size_t p = 0; p < panels.size(); ++p)
+    for (std::size_t i : panels[p].objects)
+      for (const auto& kv : describe(s, i)) {
+        if (std::find(keys.begin(), keys.end(), kv.first) == keys.end()) keys.push_back(kv.first);
+        std::string& v = values[p][kv.first];
+        if (v.empty())
+          v = kv.second;
+        else if (v != kv.second && v.find(kv.second) == std::string::npos)
+          v += " + " + kv.second;
+      }
+  std::vector<image::PanelLabel> out;
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    image::PanelLabel l = panels[p].box;
+    for (const std::string& k : keys) {
+      bool differs = false;
+      for (std::size_t q = 0; q < panels.size(); ++q)
+        if (values[q][k] != values[p][k]) differs = true;
+      if (!differs || values[p][k].empty()) continue;
+      if (!l.text.empty()) l.text += ", ";
+      l.text += k + "\u00a0" + values[p][k];
+    }
+    out.push_back(l);
+  }
+  return out;
+}
+
+// `<scene>-labelled.png` beside `<scene>.png`: the same pixels, a title band above them, a
+// label band under each row of panels. An empty string on success.
+std::string writeLabelled(const fs::path& base, const scene::Scene& s, const image::Image8& picture,
+                          const image::Font& font, const image::Metadata& meta) {
+  const scene::PreparedScene prepared = scene::prepare(s, picture.width, picture.height);
+  const std::string title = (s.info.title.empty() ? s.name : s.info.title) +
+                            (s.info.lecture.empty() ? "" : "  (§" + s.info.lecture + ")");
+  image::LabelledPicture l = image::labelPicture(picture, font, title, panelLabels(s, prepared));
+  if (!l.error.empty()) return s.name + ": " + l.error;
+  return image::writePng(base.string() + "-labelled.png", l.image, meta);
+}
 
 std::string indexHtml(const std::vector<Entry>& entries, const std::string& renderer) {
   std::ostringstream h;
@@ -102,6 +306,12 @@ int runGallery(const GalleryArgs& a) {
     return kExitBadInput;
   }
   selectDriver(a.driver);
+  // The labelled copies need the font; without it the plain pictures are still written and the
+  // gallery ends with the environment's exit code.
+  image::Font font;
+  const std::string fontError = font.load(image::kDefaultLabelFont);
+  if (!fontError.empty())
+    std::cerr << "lightlab gallery: error: no labelled pictures: " << fontError << "\n";
   std::vector<Entry> entries;
   std::string renderer;
   Progress progress("gallery", scenes.size());
@@ -136,6 +346,8 @@ int runGallery(const GalleryArgs& a) {
                    s.name};
       std::string error = image::writePng(base.string() + ".png", r8.color, metadataFor(p));
       if (error.empty()) error = image::writeExr(base.string() + ".exr", r8.color, metadataFor(p));
+      if (error.empty() && font.loaded())
+        error = writeLabelled(base, s, image::quantize(r8.color), font, metadataFor(p));
       if (!error.empty()) {
         std::cerr << "lightlab gallery: error: " << error << "\n";
         return imageWriteExit(error);
@@ -169,6 +381,8 @@ int runGallery(const GalleryArgs& a) {
     const fs::path base = fs::path(a.out) / s.name;
     std::string error = image::writePng(base.string() + ".png", r8.color8, metadataFor(p));
     if (error.empty()) error = image::writeExr(base.string() + ".exr", rf.color, metadataFor(p));
+    if (error.empty() && font.loaded())
+      error = writeLabelled(base, s, r8.color8, font, metadataFor(p));
     if (!error.empty()) {
       std::cerr << "lightlab gallery: error: " << error << "\n";
       return imageWriteExit(error);
@@ -189,6 +403,7 @@ int runGallery(const GalleryArgs& a) {
             << std::count_if(entries.begin(), entries.end(),
                              [](const Entry& e) { return e.byReference; })
             << " by the reference → " << index << "\n";
+  if (!fontError.empty()) return kExitEnvironment;
   return failures ? kExitFailed : kExitOk;
 }
 
