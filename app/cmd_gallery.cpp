@@ -15,6 +15,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,6 +38,7 @@ struct GalleryArgs {
 struct Entry {
   const scene::Scene* scene;
   bool rendered = false;
+  bool labelled = false;     // <scene>-labelled.png written
   bool byReference = false;  // GL cannot render it (Phong, or outside GL's ranges)
   std::string note;          // why not rendered, or the GL renderer
   double seconds = 0;
@@ -243,21 +245,41 @@ std::string writeLabelled(const fs::path& base, const scene::Scene& s, const ima
   return image::writePng(base.string() + "-labelled.png", l.image, meta);
 }
 
-std::string indexHtml(const std::vector<Entry>& entries, const std::string& renderer) {
+// The contact sheet: justified rows. Each card's flex basis and growth are proportional to its
+// picture's aspect (at a row height of kRowHeight), so that the pictures of a row come out
+// equally tall whatever their shapes — a 1240 × 280 strip spans most of a row instead of
+// shrinking to a 256-pixel-wide sliver — and the cards of a row stretch to the tallest
+// caption, leaving no gaps. The last row keeps its cards' natural size (the ::after filler).
+constexpr int kRowHeight = 230;
+constexpr const char* kSheetStyle =
+    ".sheet{display:flex;flex-wrap:wrap;gap:14px;align-items:stretch}\n"
+    ".sheet::after{content:'';flex-grow:1000000}\n"
+    ".sheet figure{display:flex;flex-direction:column;min-width:0;box-sizing:border-box}\n"
+    ".sheet figure img{width:100%;height:auto;image-rendering:auto}\n"
+    ".sheet .missing{width:100%;height:auto;aspect-ratio:1}\n";
+
+std::string indexHtml(const std::vector<Entry>& entries, const std::string& renderer, int width,
+                      int height) {
   std::ostringstream h;
-  h << compare::htmlHead("lightlab gallery")
+  h << compare::htmlHead("lightlab gallery", kSheetStyle)
     << "<h1>lightlab gallery</h1>\n<p class=sub>Every scene of the lecture on local "
        "illumination (chapter 7), rendered by genuine OpenGL fixed-function lighting: "
     << compare::htmlEscape(renderer)
     << ". PNG from an RGBA8 render, EXR from an RGBA32F render; values "
-       "are linear.</p>\n<div class=grid>\n";
+       "are linear. Each <i>labelled png</i> is the same picture with its title and each "
+       "panel's parameters written on it, for slides.</p>\n<div class=sheet>\n";
   for (const Entry& e : entries) {
     const scene::Scene& s = *e.scene;
-    h << "<figure id='" << compare::htmlEscape(s.name) << "'>";
+    const int w = width > 0 ? width : s.image.width, ht = height > 0 ? height : s.image.height;
+    const double aspect = e.rendered && w > 0 && ht > 0 ? double(w) / double(ht) : 1.0;
+    char flex[96];
+    std::snprintf(flex, sizeof flex, "flex:%.0f 1 %.0fpx", aspect * 100.0,
+                  aspect * kRowHeight + 16.0);  // + the card's padding and border
+    h << "<figure id='" << compare::htmlEscape(s.name) << "' style='" << flex << "'>";
     if (e.rendered)
       h << "<a href='" << compare::htmlEscape(s.name) << ".png'><img src='"
         << compare::htmlEscape(s.name) << ".png' alt='" << compare::htmlEscape(s.info.title)
-        << "' width=256></a>";
+        << "' width=" << w << " height=" << ht << "></a>";
     else
       h << "<div class=missing>" << compare::htmlEscape(e.note) << "</div>";
     h << "<figcaption><b>" << compare::htmlEscape(s.info.title.empty() ? s.name : s.info.title)
@@ -266,8 +288,11 @@ std::string indexHtml(const std::vector<Entry>& entries, const std::string& rend
       h << " <span class=sec>§" << compare::htmlEscape(s.info.lecture) << "</span>";
     h << "<br><code>" << compare::htmlEscape(s.name) << "</code>";
     if (e.rendered)
-      h << " · <a href='" << compare::htmlEscape(s.name) << ".exr'>exr</a> · " << e.triangles
-        << " triangles · " << compare::formatMs(e.seconds)
+      h << " · <a href='" << compare::htmlEscape(s.name) << ".exr'>exr</a>"
+        << (e.labelled
+                ? " · <a href='" + compare::htmlEscape(s.name) + "-labelled.png'>labelled png</a>"
+                : std::string())
+        << " · " << e.triangles << " triangles · " << compare::formatMs(e.seconds)
         << (e.byReference ? " · <b>rendered by the reference</b>: GL cannot (per-pixel "
                             "lighting, values outside GL's ranges, or the lecture's models)"
                           : "");
@@ -346,8 +371,10 @@ int runGallery(const GalleryArgs& a) {
                    s.name};
       std::string error = image::writePng(base.string() + ".png", r8.color, metadataFor(p));
       if (error.empty()) error = image::writeExr(base.string() + ".exr", r8.color, metadataFor(p));
-      if (error.empty() && font.loaded())
+      if (error.empty() && font.loaded()) {
         error = writeLabelled(base, s, image::quantize(r8.color), font, metadataFor(p));
+        e.labelled = error.empty();
+      }
       if (!error.empty()) {
         std::cerr << "lightlab gallery: error: " << error << "\n";
         return imageWriteExit(error);
@@ -381,8 +408,10 @@ int runGallery(const GalleryArgs& a) {
     const fs::path base = fs::path(a.out) / s.name;
     std::string error = image::writePng(base.string() + ".png", r8.color8, metadataFor(p));
     if (error.empty()) error = image::writeExr(base.string() + ".exr", rf.color, metadataFor(p));
-    if (error.empty() && font.loaded())
+    if (error.empty() && font.loaded()) {
       error = writeLabelled(base, s, r8.color8, font, metadataFor(p));
+      e.labelled = error.empty();
+    }
     if (!error.empty()) {
       std::cerr << "lightlab gallery: error: " << error << "\n";
       return imageWriteExit(error);
@@ -391,7 +420,8 @@ int runGallery(const GalleryArgs& a) {
     entries.push_back(e);
   }
   const std::string index = (fs::path(a.out) / "index.html").string();
-  if (std::string error = image::writeFileAtomic(index, indexHtml(entries, renderer));
+  if (std::string error =
+          image::writeFileAtomic(index, indexHtml(entries, renderer, width, height));
       !error.empty()) {
     std::cerr << "lightlab gallery: error: " << error << "\n";
     return kExitBadInput;
