@@ -39,7 +39,7 @@ std::string sceneSection(const SceneStudy& st) {
   for (const Variant& v : st.variants) {
     h << "<tr><td style='text-align:left'>" << htmlEscape(v.name) << "</td>";
     if (!v.ran) {
-      h << "<td colspan=9 style='text-align:left'>" << htmlEscape(v.why) << "</td><td></td></tr>";
+      h << "<td colspan=9 class=text>" << htmlEscape(v.why) << "</td><td></td></tr>";
       continue;
     }
     if (v.truth)
@@ -51,7 +51,7 @@ std::string sceneSection(const SceneStudy& st) {
     h << "<td>" << msCell(v.timing.setup) << "</td><td>" << msCell(v.timing.first) << "</td><td>"
       << msCell(v.timing.median())
       << (v.interpolation > 0 ? " (surface " + formatMs(v.interpolation) + ")" : "") << "</td><td>"
-      << (v.pareto ? "●" : "") << "</td><td style='text-align:left'>"
+      << (v.pareto ? "●" : "") << "</td><td class=text>"
       << htmlEscape(v.detail + (v.renderer.empty() ? "" : "; " + v.renderer)) << "</td></tr>";
   }
   h << "</table>";
@@ -67,7 +67,15 @@ std::string sceneSection(const SceneStudy& st) {
                         v.pareto});
     series.push_back(s);
   }
-  h << "<div>" << logLogChart(series, "max |error| against long double", 1e-20) << "</div>";
+  // Exact everywhere: a chart would put every point on one row; say it instead.
+  const bool exact = std::all_of(series.begin(), series.end(), [](const ChartSeries& c) {
+    return std::all_of(c.points.begin(), c.points.end(), [](const auto& p) { return p.y == 0; });
+  });
+  if (exact && !series.empty())
+    h << "<p class=exact><b>Exact</b>: every variant's max |error| against long double is 0 "
+         "on this scene — they differ in run time only (table above); no chart.</p>";
+  else
+    h << "<div>" << logLogChart(series, "max |error| against long double", 1e-20) << "</div>";
   return h.str();
 }
 
@@ -160,7 +168,7 @@ std::string shadingSection(const ShadingStudy& st,
     h << "<tr><td style='text-align:left'>" << htmlEscape(p.renderer) << "</td><td>" << p.method
       << "</td><td>" << p.slices << " × " << p.stacks << "</td><td>" << p.triangles << "</td>";
     if (!p.ran) {
-      h << "<td colspan=8 style='text-align:left'>" << htmlEscape(p.why) << "</td></tr>";
+      h << "<td colspan=8 class=text>" << htmlEscape(p.why) << "</td></tr>";
       continue;
     }
     h << "<td>" << formatNumber(p.error[kMax]) << "</td><td>" << formatNumber(p.error[kInterior])
@@ -226,7 +234,11 @@ nlohmann::json reportJson(const StudyReport& r) {
 
 std::string reportHtml(const StudyReport& r) {
   std::ostringstream h;
-  h << htmlHead("lightlab study") << "<h1>lightlab study: error against run time</h1>"
+  // Numbers never wrap inside their cells ("1.35e-" / "06"); only the prose cells do.
+  h << htmlHead("lightlab study",
+                "td{white-space:nowrap}td.text{white-space:normal;text-align:left;"
+                "min-width:18em}.exact{color:#1a7f37}\n")
+    << "<h1>lightlab study: error against run time</h1>"
     << "<p class=sub>Every renderer and precision against the truth, <b>the reference in long "
        "double</b> on the same inputs (same meshes, same float matrices; its own error is 0 by "
        "definition). Errors are absolute, per channel, over the pixels both cover. Run time: "
@@ -259,11 +271,11 @@ std::string reportHtml(const StudyReport& r) {
       std::sort(front.begin(), front.end(),
                 [](const Variant* x, const Variant* y) { return x->time() < y->time(); });
       h << "<tr><td style='text-align:left'><a href='#" << htmlEscape(st.name) << "'>"
-        << htmlEscape(st.name) << "</a></td><td style='text-align:left'>";
+        << htmlEscape(st.name) << "</a></td><td class=text>";
       for (std::size_t k = 0; k < front.size(); ++k)
         h << (k ? " → " : "") << htmlEscape(front[k]->name) << " (" << formatMs(front[k]->time())
           << ", " << formatNumber(front[k]->error.maxAbs) << ")";
-      h << "</td><td style='text-align:left'>" << htmlEscape(notRun) << "</td></tr>";
+      h << "</td><td class=text>" << htmlEscape(notRun) << "</td></tr>";
     }
     h << "</table><h2>Per scene</h2><p>";
     for (const auto& st : r.scenes)

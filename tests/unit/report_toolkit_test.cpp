@@ -74,12 +74,15 @@ TEST(ReportSvgChart, TheDecadesSpanThePointsWithOneMoreBelowForZero) {
   EXPECT_EQ(d.x1, -1);
   EXPECT_EQ(d.y0, -8);
   EXPECT_EQ(d.y1, -2);
-  // A largest value on a decade gets the decade above it too (the point is not on the edge).
+  EXPECT_TRUE(d.zeroRow);
+  // A largest value on a decade gets the decade above it too (the point is not on the edge);
+  // no point at 0, no row for 0 below the smallest decade.
   const ChartDecades onDecade = chartDecades({series({{0.001, 1e-4}, {0.01, 1e-3}})}, 1e-20);
   EXPECT_EQ(onDecade.x0, -3);
   EXPECT_EQ(onDecade.x1, -1);
-  EXPECT_EQ(onDecade.y0, -5);
+  EXPECT_EQ(onDecade.y0, -4);
   EXPECT_EQ(onDecade.y1, -2);
+  EXPECT_FALSE(onDecade.zeroRow);
 }
 
 TEST(ReportSvgChart, NoErrorAboveZeroUsesTheFloorAndNoPointsNoChart) {
@@ -102,13 +105,17 @@ std::size_t count(const std::string& text, const std::string& what) {
 TEST(ReportSvgChart, TicksOnEveryDecadeInMillisecondsAndTheFrontJoined) {
   ChartSeries a = series({{0.0012, 3e-7}, {0.034, 2e-3}}, true);
   a.name = "a <float>";
-  const std::string svg = logLogChart({a}, "max |error|", 1e-20);
-  EXPECT_EQ(svg.rfind("<svg xmlns='http://www.w3.org/2000/svg' width='820' height='400'", 0), 0u);
-  // x: 10^-3 … 10^-1 s, labelled in ms; y: 10^-8 … 10^-2, the lowest labelled 0.
+  ChartSeries b = series({{0.01, 0.0}});
+  const std::string svg = logLogChart({a, b}, "max |error|", 1e-20);
+  // As wide as the page: the viewBox scales to it.
+  EXPECT_EQ(svg.rfind("<svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 1240 ", 0), 0u);
+  EXPECT_NE(svg.find("width='100%'"), std::string::npos);
+  // x: 10^-3 … 10^-1 s, labelled in ms; y: 10^-8 … 10^-2, the lowest the row of exact points.
   EXPECT_NE(svg.find("text-anchor='middle'>1</text>"), std::string::npos);
   EXPECT_NE(svg.find("text-anchor='middle'>10</text>"), std::string::npos);
   EXPECT_NE(svg.find("text-anchor='middle'>100</text>"), std::string::npos);
-  EXPECT_NE(svg.find("text-anchor='end'>0</text>"), std::string::npos);
+  EXPECT_NE(svg.find("text-anchor='end'>exact (0)</text>"), std::string::npos);
+  EXPECT_EQ(svg.find("text-anchor='end'>0</text>"), std::string::npos);
   for (int l = -7; l <= -2; ++l)
     EXPECT_NE(svg.find("text-anchor='end'>1e" + std::to_string(l) + "</text>"), std::string::npos)
         << l;
@@ -119,6 +126,62 @@ TEST(ReportSvgChart, TicksOnEveryDecadeInMillisecondsAndTheFrontJoined) {
   EXPECT_NE(svg.find("max |error| (log)"), std::string::npos);
   EXPECT_NE(svg.find("a &lt;float&gt;"), std::string::npos);  // names are escaped
   EXPECT_EQ(svg.substr(svg.size() - 6), "</svg>");
+  // Without a point at 0 there is no row for it.
+  EXPECT_EQ(logLogChart({a}, "e", 1e-20).find("exact (0)"), std::string::npos);
+}
+
+// Every <text …>content</text> of an SVG with its x and y.
+struct SvgText {
+  double x, y;
+  std::string text;
+};
+std::vector<SvgText> texts(const std::string& svg) {
+  std::vector<SvgText> out;
+  for (std::size_t at = svg.find("<text x='"); at != std::string::npos;
+       at = svg.find("<text x='", at + 1)) {
+    const double x = std::stod(svg.substr(at + 9));
+    const std::size_t yAt = svg.find("y='", at);
+    const double y = std::stod(svg.substr(yAt + 3));
+    const std::size_t open = svg.find('>', at) + 1;
+    out.push_back({x, y, svg.substr(open, svg.find("</text>", open) - open)});
+  }
+  return out;
+}
+
+TEST(ReportSvgChart, LegendNamesWholeAndPointLabelsApart) {
+  // Two names alike for their first 28 characters (the study's "reference float (specialized
+  // …)"): both legend entries whole. Three labelled points on one spot (the 8/16/32-slice
+  // clusters): their labels never share a place.
+  ChartSeries a = series({{0.001, 1e-3}, {0.00101, 1.01e-3}, {0.00102, 1.02e-3}});
+  a.name = "reference float (specialized, 8 lanes)";
+  a.points[0].label = "8";
+  a.points[1].label = "16";
+  a.points[2].label = "32";
+  ChartSeries b = series({{0.01, 1e-4}});
+  b.name = "reference float (specialized)";
+  const std::string svg = logLogChart({a, b}, "e", 1e-20);
+  EXPECT_NE(svg.find(">reference float (specialized, 8 lanes)</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">reference float (specialized)</text>"), std::string::npos);
+  // Inside the chart's 1240 units (11 px text, 0.6 em a character at most): not cut by its edge.
+  for (const SvgText& t : texts(svg))
+    if (t.text.starts_with("reference float")) {
+      EXPECT_LE(t.x + 6.6 * double(t.text.size()), 1240.0) << t.text;
+    }
+  std::vector<SvgText> labels;
+  for (const SvgText& t : texts(svg))
+    if (t.text == "8" || t.text == "16" || t.text == "32") labels.push_back(t);
+  ASSERT_EQ(labels.size(), 3u);
+  // 9 px text, 0.6 em a character at most: boxes [x, x + 5.4·n] × [y − 9, y].
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    for (std::size_t j = i + 1; j < labels.size(); ++j) {
+      const auto& p = labels[i];
+      const auto& q = labels[j];
+      const bool apart = p.x + 5.4 * double(p.text.size()) <= q.x ||
+                         q.x + 5.4 * double(q.text.size()) <= p.x || p.y <= q.y - 9 ||
+                         q.y <= p.y - 9;
+      EXPECT_TRUE(apart) << p.text << " at " << p.x << "," << p.y << " and " << q.text << " at "
+                         << q.x << "," << q.y;
+    }
 }
 
 TEST(ReportExpectedList, BothListsReadByOneReader) {
