@@ -99,6 +99,48 @@ TEST(StabilityReport, TheSuiteAgainstTheKnownList) {
   EXPECT_EQ(t.noLongerHappen, (std::vector<std::string>{cases[2].name}));  // not "not-run"
 }
 
+TEST(StabilityReport, ThePageSaysWhatWasFoundFirstTheTableThenTheEnvironmentLast) {
+  static const std::vector<Case> cases = stabilityCases();
+  ASSERT_GE(cases.size(), 2u);
+  ReportInput in;
+  in.results.resize(2);
+  in.results[0].c = &cases[0];
+  in.results[0].verdict = Verdict::Deviation;
+  in.results[0].why = "llvmpipe-probe: 1 value(s) outside the allowance";
+  in.results[0].findings = {finding(Renderer::LlvmpipeProbe, 1)};
+  in.results[0].llvmpipe = GlCaseRun{};
+  in.results[1].c = &cases[1];
+  in.results[1].verdict = Verdict::Ok;
+  in.reproductions = {{cases[0].name, "repro/x", "scene.toml", "repro.c", "README.txt", "llvmpipe",
+                       "compiled and run"}};
+  in.provenance = {{"gl", "llvmpipe (LLVM 15)"}, {"cpu", "avx2"}};
+  const std::string html = reportHtml(in);
+  const std::size_t found = html.find("<h2>What was found</h2>");
+  const std::size_t deviation = html.find("id=\"found-" + cases[0].name + "\"");
+  const std::size_t table = html.find("<th>family</th>");
+  const std::size_t environment = html.find("<h2>The environment</h2>");
+  ASSERT_NE(found, std::string::npos);
+  ASSERT_NE(deviation, std::string::npos);
+  ASSERT_NE(table, std::string::npos);
+  ASSERT_NE(environment, std::string::npos);
+  EXPECT_LT(found, deviation);
+  EXPECT_LT(deviation, table);
+  EXPECT_LT(table, environment);
+  // In plain words: the counts, the specification's value against GL's, the reproduction.
+  EXPECT_NE(html.find("<b>1</b> within the allowance; <b>1</b> where GL is outside it (0 known, "),
+            std::string::npos);
+  const std::size_t words = html.find("the green channel at probe 1", deviation);
+  ASSERT_NE(words, std::string::npos);
+  EXPECT_NE(html.find("the specification&#39;s value 0.25 (allowance ± 1.00e-05), GL "
+                      "llvmpipe-probe gave 0.5",
+                      words),
+            std::string::npos);
+  EXPECT_LT(html.find("href=\"repro/x/repro.c\"", deviation), table);
+  // The environment as a table, not a JSON dump, and only at the end.
+  EXPECT_EQ(html.find("<pre>{"), std::string::npos);
+  EXPECT_GT(html.find("<th>gl</th><td>llvmpipe (LLVM 15)</td>"), environment);
+}
+
 }  // namespace
 }  // namespace lightlab::verify::stability
 

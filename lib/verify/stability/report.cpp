@@ -174,6 +174,43 @@ nlohmann::json reportJson(const ReportInput& in) {
   return j;
 }
 
+namespace {
+
+// GL's value at a finding, in words: "the green channel at probe 2 (label): the specification's
+// value 0.25 (allowance ± 1e-05), llvmpipe-probe gave 0.5 — 2.5e+04 times the allowance off".
+std::string findingInWords(const Case& c, const Finding& f) {
+  std::ostringstream o;
+  o << "the " << channelName(f.channel) << " channel at probe " << f.probe;
+  if (f.probe < c.probes.size() && !c.probes[f.probe].label.empty())
+    o << " (" << c.probes[f.probe].label << ")";
+  o << ": the specification's value " << fmt9(f.truth) << " (allowance ± " << formatNumber(f.bound)
+    << "), GL " << rendererName(f.renderer) << " gave " << fmt9(f.value);
+  if (f.bound > 0) o << " — " << formatNumber(f.error / f.bound) << " times the allowance off";
+  return o.str();
+}
+
+// The environment as a table of its top-level keys (a nested value as indented JSON).
+std::string environmentTable(const nlohmann::json& provenance) {
+  std::ostringstream o;
+  if (!provenance.is_object() || provenance.empty())
+    return "<pre>" + compare::htmlEscape(provenance.dump(2)) + "</pre>";
+  o << "<table class=prov>";
+  for (const auto& [key, value] : provenance.items()) {
+    o << "<tr><th>" << compare::htmlEscape(key) << "</th><td>";
+    if (value.is_string())
+      o << compare::htmlEscape(value.get<std::string>());
+    else if (value.is_primitive())
+      o << compare::htmlEscape(value.dump());
+    else
+      o << "<pre>" << compare::htmlEscape(value.dump(2)) << "</pre>";
+    o << "</td></tr>";
+  }
+  o << "</table>";
+  return o.str();
+}
+
+}  // namespace
+
 std::string reportHtml(const ReportInput& in) {
   std::ostringstream o;
   o << compare::htmlHead(
@@ -181,17 +218,84 @@ std::string reportHtml(const ReportInput& in) {
            "body{max-width:1400px}table{font-size:13px}td,th{text-align:left}"
            "td.n{text-align:right;font-family:monospace}tr.deviation{background:#fdd}"
            "tr.undefined{background:#eef}tr.refused{background:#efe}tr.ok{background:#fff}"
-           "code,pre{font-size:12px}details{margin:.4em 0}h3{margin-bottom:.2em}\n")
+           "code,pre{font-size:12px}details{margin:.4em 0}h3{margin-bottom:.2em}"
+           ".found{max-width:70em}.found li{margin:.3em 0}.new{color:#cf222e;font-weight:bold}\n")
     << "<h1>lightlab stability</h1>\n";
-  o << "<p>Truth: the reference in __float128 on GL's inputs. Bound: the specification's "
-       "accuracy (10<sup>-5</sup> per operation, §2.1.1) carried through each term's condition "
-       "number (docs/error-bounds.md); condition κ = float bound / 2<sup>-24</sup>. Verdicts: "
-       "<b>ok</b> within the allowance, <b>deviation</b> GL outside it, <b>undefined</b> the "
-       "specification leaves the result undefined, <b>refused</b> GL_INVALID_VALUE as "
-       "required.</p>\n";
-  o << "<p>Seed " << in.seed << ", " << in.results.size() << " cases, " << formatNumber(in.seconds)
+
+  // What was found, first, in plain words.
+  const SuiteTally tally = tallySuite(in.results, in.expected);
+  auto count = [&](const char* verdict) {
+    const auto it = tally.counts.find(verdict);
+    return it == tally.counts.end() ? 0 : it->second;
+  };
+  const int deviations = count("deviation");
+  o << "<h2>What was found</h2>\n<p class=found>" << in.results.size()
+    << " cases of GL's lighting at the edges of its ranges, each against the specification's "
+       "value (the reference in __float128) and the accuracy it allows. <b>"
+    << count("ok") << "</b> within the allowance; <b>" << deviations
+    << "</b> where GL is outside it";
+  if (deviations)
+    o << " (" << deviations - tally.unexpected << " known, "
+      << (tally.unexpected ? "<span class=new>" : "") << tally.unexpected << " new"
+      << (tally.unexpected ? "</span>" : "") << ")";
+  o << "; " << count("undefined") << " where the specification leaves the result undefined; "
+    << count("refused") << " refused with GL_INVALID_VALUE, as required.";
+  if (tally.violations)
+    o << " <span class=new>" << tally.violations
+      << " times the reference's own float or double error exceeded its bound: the analysis is "
+         "wrong there.</span>";
+  if (!tally.noLongerHappen.empty()) {
+    o << " Listed as known but no longer deviations:";
+    for (const std::string& n : tally.noLongerHappen) o << " " << compare::htmlEscape(n);
+    o << ".";
+  }
+  o << "</p>\n";
+  bool any = false;
+  for (const CaseResult& r : in.results) {
+    if (r.verdict != Verdict::Deviation) continue;
+    if (!any) o << "<h2>The deviations</h2>\n";
+    any = true;
+    const Case& c = *r.c;
+    const bool listed = isListed(in.expected, c.name);
+    o << "<h3 id=\"found-" << compare::htmlEscape(c.name) << "\">" << compare::htmlEscape(c.name)
+      << (listed ? " <small>(known)</small>" : " <small class=new>(new)</small>")
+      << "</h3><ul class=found><li><b>What:</b> " << compare::htmlEscape(c.what) << "</li>";
+    const std::optional<ReproductionPlan> plan = planReproduction(r);
+    if (plan && plan->deciding)
+      o << "<li><b>Found:</b> " << compare::htmlEscape(findingInWords(c, *plan->deciding))
+        << ".</li>";
+    o << "<li><b>Why it is a deviation:</b> " << compare::htmlEscape(r.why) << "</li>";
+    if (!c.spec.empty())
+      o << "<li><b>Specification:</b> " << compare::htmlEscape(c.spec) << "</li>";
+    if (listed)
+      for (const ExpectedDeviation& e : in.expected)
+        if (e.caseName == c.name)
+          o << "<li><b>Known:</b> " << compare::htmlEscape(e.what) << " — "
+            << compare::htmlEscape(e.why) << "</li>";
+    bool reproduced = false;
+    for (const ReproductionFiles& f : in.reproductions) {
+      if (f.caseName != c.name) continue;
+      reproduced = true;
+      o << "<li><b>Reproduction</b> (" << compare::htmlEscape(f.driver) << "): <a href=\""
+        << compare::htmlEscape(f.dir + "/" + f.scene) << "\">scene</a>, <a href=\""
+        << compare::htmlEscape(f.dir + "/" + f.program) << "\">C program</a>, <a href=\""
+        << compare::htmlEscape(f.dir + "/" + f.readme) << "\">README</a>. "
+        << compare::htmlEscape(f.verified) << "</li>";
+    }
+    if (!reproduced) o << "<li><b>Reproduction:</b> none written.</li>";
+    o << "<li><a href=\"#" << compare::htmlEscape(c.name) << "\">every value of the case</a></li>"
+      << "</ul>\n";
+  }
+  if (!any) o << "<p>No deviations.</p>\n";
+
+  o << "<h2>Every case</h2>\n<p>Truth: the reference in __float128 on GL's inputs. Bound: the "
+       "specification's accuracy (10<sup>-5</sup> per operation, §2.1.1) carried through each "
+       "term's condition number (docs/error-bounds.md); condition κ = float bound / "
+       "2<sup>-24</sup>. Verdicts: <b>ok</b> within the allowance, <b>deviation</b> GL outside "
+       "it, <b>undefined</b> the specification leaves the result undefined, <b>refused</b> "
+       "GL_INVALID_VALUE as required. Seed "
+    << in.seed << ", " << in.results.size() << " cases, " << formatNumber(in.seconds)
     << " s. Known deviations: " << compare::htmlEscape(in.expectedFile) << ".</p>\n";
-  o << "<pre>" << compare::htmlEscape(in.provenance.dump(2)) << "</pre>\n";
   o << "<table><tr><th>family</th><th>case</th><th>condition κ</th><th>GL bound</th>"
        "<th>llvmpipe feedback</th><th>llvmpipe probe</th><th>llvmpipe triangle</th>"
        "<th>softpipe probe</th><th>softpipe triangle</th><th>reference float</th>"
@@ -211,24 +315,6 @@ std::string reportHtml(const ReportInput& in) {
       << "</td></tr>\n";
   }
   o << "</table>\n";
-
-  o << "<h2>Deviations and their reproductions</h2>\n";
-  bool any = false;
-  for (const CaseResult& r : in.results) {
-    if (r.verdict != Verdict::Deviation) continue;
-    any = true;
-    o << "<h3>" << compare::htmlEscape(r.c->name) << "</h3><p>" << compare::htmlEscape(r.why)
-      << "</p>";
-    for (const ReproductionFiles& f : in.reproductions) {
-      if (f.caseName != r.c->name) continue;
-      o << "<p>Reproduction (" << compare::htmlEscape(f.driver) << "): <a href=\""
-        << compare::htmlEscape(f.dir + "/" + f.scene) << "\">scene</a>, <a href=\""
-        << compare::htmlEscape(f.dir + "/" + f.program) << "\">C program</a>, <a href=\""
-        << compare::htmlEscape(f.dir + "/" + f.readme) << "\">README</a>. "
-        << compare::htmlEscape(f.verified) << "</p>";
-    }
-  }
-  if (!any) o << "<p>None.</p>\n";
 
   o << "<h2>Cases</h2>\n";
   for (const CaseResult& r : in.results) {
@@ -281,6 +367,7 @@ std::string reportHtml(const ReportInput& in) {
     }
     o << "</table></details>\n";
   }
+  o << "<h2>The environment</h2>\n" << environmentTable(in.provenance) << "\n";
   o << compare::htmlFoot();
   return o.str();
 }
