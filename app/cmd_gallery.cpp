@@ -117,6 +117,18 @@ std::vector<std::pair<std::string, std::string>> describe(const scene::Scene& s,
     }
     return joined;
   };
+  // Ip, the lecture's light intensity: the light's diffuse colour.
+  d.emplace_back("Ip", perLight([&](std::size_t l) { return colour(s.lights[l].diffuse); }));
+  // Where the light comes from: a direction, or a position relative to the object's centre
+  // (panels lit alike by lights of their own, as spot's, read alike).
+  d.emplace_back("light from", perLight([&](std::size_t l) {
+                   const scene::Light& L = s.lights[l];
+                   const glm::vec3 p = L.isDirectional()
+                                           ? glm::vec3(L.position)
+                                           : glm::vec3(L.position) / L.position.w - o.translate;
+                   return std::string(L.isDirectional() ? "" : "centre + ") + "(" + number(p.x) +
+                          ", " + number(p.y) + ", " + number(p.z) + ")";
+                 }));
   d.emplace_back("cutoff", perLight([&](std::size_t l) {
                    const scene::Light& L = s.lights[l];
                    return L.isSpot() ? number(L.spotCutoff) + "°" : std::string("none");
@@ -226,7 +238,12 @@ std::vector<image::PanelLabel> panelLabels(const scene::Scene& s,
         if (values[q][k] != values[p][k]) differs = true;
       if (!differs || values[p][k].empty()) continue;
       if (!l.text.empty()) l.text += ", ";
-      l.text += k + "\u00a0" + values[p][k];
+      // The key held together, and to its value (U+00A0): lines break between keys only, or
+      // inside a long value.
+      std::string key = k;
+      for (std::size_t at = key.find(' '); at != std::string::npos; at = key.find(' ', at))
+        key.replace(at, 1, "\u00a0");
+      l.text += key + "\u00a0" + values[p][k];
     }
     out.push_back(l);
   }
