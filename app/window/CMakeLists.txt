@@ -11,7 +11,8 @@
 add_library(lightlab_window STATIC
   window_app.cpp
   workers.cpp
-  listing_diff.cpp)
+  listing_diff.cpp
+  listing_model.cpp)
 target_include_directories(lightlab_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # Order matters: libimgui.a before libGL (it needs gl*), libGL before libOSMesa (lightlab_gl's).
 target_link_libraries(lightlab_window

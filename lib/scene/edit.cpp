@@ -387,6 +387,56 @@ bool SceneEditor::setAllShininess(Face face, float shininess) {
   });
 }
 
+namespace {
+std::string objectListKey(const std::vector<int>& front, const std::vector<int>& back,
+                          const char* what) {
+  std::string key = "objects[";
+  for (int k : front) key += std::to_string(k) + ",";
+  key += "|";
+  for (int k : back) key += std::to_string(k) + ",";
+  return key + "]." + what;
+}
+}  // namespace
+
+bool SceneEditor::setMaterialColorOf(const std::vector<int>& front, const std::vector<int>& back,
+                                     MaterialColor which, const glm::vec4& color) {
+  if (!finite(color)) return false;
+  for (int k : front)
+    if (!validObject(k)) return false;
+  for (int k : back)
+    if (!validObject(k)) return false;
+  return change(objectListKey(front, back, nameOf(which)), [&](EditableState& s) {
+    bool changed = false;
+    for (int k : front)
+      changed = assign(colorOf(s.scene.objects[std::size_t(k)].front, which), color) || changed;
+    for (int k : back) {
+      Object& o = s.scene.objects[std::size_t(k)];
+      if (o.back) changed = assign(colorOf(*o.back, which), color) || changed;
+    }
+    return changed;
+  });
+}
+
+bool SceneEditor::setShininessOf(const std::vector<int>& front, const std::vector<int>& back,
+                                 float shininess) {
+  if (!finite(shininess)) return false;
+  for (int k : front)
+    if (!validObject(k)) return false;
+  for (int k : back)
+    if (!validObject(k)) return false;
+  const float v = clampShininess(shininess);
+  return change(objectListKey(front, back, "shininess"), [&](EditableState& s) {
+    bool changed = false;
+    for (int k : front)
+      changed = assign(s.scene.objects[std::size_t(k)].front.shininess, v) || changed;
+    for (int k : back) {
+      Object& o = s.scene.objects[std::size_t(k)];
+      if (o.back) changed = assign(o.back->shininess, v) || changed;
+    }
+    return changed;
+  });
+}
+
 bool SceneEditor::applyPresetToAll(Face face, const MaterialPreset& preset) {
   return change(std::string("objects[*].") + preset.name, [&](EditableState& s) {
     bool changed = false;
@@ -407,6 +457,11 @@ bool SceneEditor::setModelAmbient(const glm::vec4& color) {
   if (!finite(color)) return false;
   return change("model.ambient",
                 [&](EditableState& s) { return assign(s.scene.model.ambient, color); });
+}
+bool SceneEditor::setBackground(const glm::vec4& color) {
+  if (!finite(color)) return false;
+  return change("image.background",
+                [&](EditableState& s) { return assign(s.scene.image.background, color); });
 }
 bool SceneEditor::setLocalViewer(bool on) {
   return change("model.local_viewer",

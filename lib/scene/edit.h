@@ -70,9 +70,18 @@ class SceneEditor {
   bool setAllMaterialColor(Face face, MaterialColor which, const glm::vec4& color);
   bool setAllShininess(Face face, float shininess);
   bool applyPresetToAll(Face face, const MaterialPreset& preset);
+  // One GL material call's value (the window's call listing): the front material of the
+  // objects in `front` and the back material of those in `back` — the objects drawn while that
+  // call's value is GL's — get `color` (shininess), as one undo step. A back material only
+  // where an object has its own (without one, its front material lights its back faces).
+  bool setMaterialColorOf(const std::vector<int>& front, const std::vector<int>& back,
+                          MaterialColor which, const glm::vec4& color);
+  bool setShininessOf(const std::vector<int>& front, const std::vector<int>& back,
+                      float shininess);  // clamped to [0, 128]
 
   // Light model, shading, tessellation.
   bool setModelAmbient(const glm::vec4& color);
+  bool setBackground(const glm::vec4& color);  // glClearColor
   bool setLocalViewer(bool on);
   bool setTwoSide(bool on);
   bool setColorControl(ColorControl control);

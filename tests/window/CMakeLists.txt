@@ -17,6 +17,11 @@ endif()
 add_executable(listing_diff_test listing_diff_test.cpp)
 target_link_libraries(listing_diff_test PRIVATE lightlab_window GTest::gtest_main)
 gtest_discover_tests(listing_diff_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "window")
+# The listing's draggable literals and camera notes (OSMesa: no display).
+add_executable(listing_model_test listing_model_test.cpp)
+target_link_libraries(listing_model_test PRIVATE lightlab_window GTest::gtest_main)
+target_compile_definitions(listing_model_test PRIVATE LIGHTLAB_SOURCE_DIR="${lightlab_root}")
+gtest_discover_tests(listing_model_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "window")
 
 find_program(XVFB_RUN xvfb-run)
 if(NOT XVFB_RUN)
