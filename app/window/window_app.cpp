@@ -23,6 +23,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl2.h>
 #include <imgui.h>
+#include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 #include <glm/trigonometric.hpp>
 
@@ -173,6 +174,8 @@ constexpr const char* kKeyList[][2] = {
     {"C", "copy the GL calls to the clipboard"},
     {"E", "export the scene (TOML) and the calls (C program, as lightlab trace --client-arrays)"},
     {"H", "hide / show the panels"},
+    {"M", "markers of the lights and spot cones over the picture (not in the pixels compared)"},
+    {"drag a number", "in the GL calls: edits that value (left-right), as in Robins' tutors"},
     {"Esc", "quit"},
 };
 
@@ -260,6 +263,9 @@ class Session {
           break;
         case GLFW_KEY_E:
           if (!control) exportAll();
+          break;
+        case GLFW_KEY_M:
+          if (!control) markers_ = !markers_;
           break;
         case GLFW_KEY_H:
           if (!control) panels_ = !panels_;
@@ -396,6 +402,7 @@ class Session {
   std::filesystem::file_time_type watchedTime_{};
   Clock::time_point lastWatch_ = Clock::now();
   bool screenshotRequested_ = false, copyRequested_ = false, showKeys_ = false, panels_ = true;
+  bool markers_ = true;  // the lights' markers over the picture (not in any read-back)
   std::shared_ptr<const gl::CallTrace> lastTrace_;  // the calls of the picture shown
 };
 
@@ -530,8 +537,20 @@ class UiSession : public Session {
   void pictures(ImVec2 origin, ImVec2 size);
   void picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id);
   void hoverTooltip(int px, int py);
+  void beginHover();
+  void endHover();
+  void markersOverlay(ImVec2 at, ImVec2 size);
   void listingPanel(float x, float y, float w, float h);
+  void listingLine(const ListingLine& line, bool hot);
   void keysWindow();
+  void scriptedMouse();
+  // The layout query (WindowReport::layout): the last item's rectangle, or a given one.
+  void noteItem(const std::string& name) {
+    noteRect(name, ImGui::GetItemRectMin(), ImGui::GetItemRectMax());
+  }
+  void noteRect(const std::string& name, ImVec2 a, ImVec2 b) {
+    layout_.push_back({name, a.x, a.y, b.x, b.y});
+  }
 
   GLFWwindow* sceneWindow_;
   std::unique_ptr<gl::UiContext> ui_;
@@ -559,6 +578,20 @@ class UiSession : public Session {
   bool allObjects_ = false;
   Series glTimes_, referenceTimes_;
   double uiMs_ = 0;
+  int frame_ = 0;
+  std::vector<UiRect> layout_;      // this frame's named items
+  std::vector<ListingLine> model_;  // the listing's literals and notes, line by line
+  std::vector<std::pair<std::size_t, bool>> rows_;  // (line, is its note) as displayed
+  struct Dragging {
+    Literal literal;
+    float start = 0;
+  };
+  std::optional<Dragging> dragging_;  // the listing literal being dragged
+  int controlsTab_ = -1;              // the tab to open on the first frame
+  ImVec2 tooltipSize_{420, 260};      // the hover window's size on the last frame
+  ImVec2 dragTarget_{-1, -1};         // scripted literal drag: the literal's centre
+  bool dragFound_ = false;
+  ImVec2 pictureMin_{0, 0}, pictureMax_{0, 0};  // the (first) picture shown
 };
 
 struct HeatScale {
@@ -616,6 +649,8 @@ void UiSession::run() {
   ImGui_ImplGlfw_InitForOpenGL(window_, true);
   ImGui_ImplOpenGL2_Init();
 
+  markers_ = options_.markers;
+  controlsTab_ = options_.controlsTab;
   Input& in = inputOf(window_);
   Series frames, idle, busy, idleCpu;
   int settle = 3;  // frames to draw after an event (ImGui settles hover and layout)
@@ -627,6 +662,7 @@ void UiSession::run() {
   }
   for (int frame = 0; !glfwWindowShouldClose(window_); ++frame) {
     if (scripted() && frame >= options_.frames) break;
+    frame_ = frame;
     if (scripted()) {
       glfwPollEvents();
     } else if (settle <= 0 && in.events == 0) {
@@ -651,7 +687,8 @@ void UiSession::run() {
     const std::uint64_t glBefore = gl_ ? gl_->revision : 0;
     const std::uint64_t refBefore = reference_ ? reference_->revision : 0;
     double waited = 0, waitedCpu = 0;
-    if (scripted() && frame + 2 >= options_.frames) {
+    const bool beforeDrag = options_.literalDrag && frame + 2 == options_.literalDrag->frame;
+    if (scripted() && (frame + 2 >= options_.frames || beforeDrag)) {
       const auto w = Clock::now();
       const double wCpu = processCpuMs();
       glWorker_->waitIdle();
@@ -710,6 +747,11 @@ void UiSession::run() {
   }
   glfwGetFramebufferSize(window_, &result_.report.width, &result_.report.height);
   WindowReport& r = result_.report;
+  r.layout = layout_;
+  if (options_.literalDrag && dragFound_)
+    r.layout.push_back({"drag.target", dragTarget_.x, dragTarget_.y, dragTarget_.x, dragTarget_.y});
+  if (scripted() && gl_) r.glPicture = gl_->display;
+  r.scene = editor_.scene();
   r.frameMeanMs = frames.mean();
   r.frameMaxMs = frames.max;
   r.idleMeanMs = idle.mean();
@@ -771,6 +813,12 @@ void UiSession::takeResults() {
       glTexture_.upload(*ui_, gl_->display);
       lastTrace_ = gl_->trace;
       listing_ = gl_->listing;
+      model_ = gl_->model;
+      rows_.clear();
+      for (std::size_t k = 0; k < model_.size(); ++k) {
+        rows_.emplace_back(k, false);
+        if (!model_[k].note.empty()) rows_.emplace_back(k, true);
+      }
       changed_ = gl_->changed;
       changedCount_ = std::size_t(std::count(changed_.begin(), changed_.end(), true));
       scrollToChange_ = changedCount_ > 0;
@@ -812,9 +860,12 @@ void UiSession::submitDiff() {
 void UiSession::drawFrame(int width, int height) {
   ImGui_ImplOpenGL2_NewFrame();
   ImGui_ImplGlfw_NewFrame();
+  scriptedMouse();
   ImGui::NewFrame();
   ImGuiIO& io = ImGui::GetIO();
   handleKeys(inputOf(window_), io.WantCaptureKeyboard || io.WantTextInput);
+  layout_.clear();
+  noteRect("window", ImVec2(0, 0), io.DisplaySize);
 
   const float w = io.DisplaySize.x, h = io.DisplaySize.y;
   if (panels_) {
@@ -882,69 +933,102 @@ void UiSession::controlsPanel(float x, float y, float w, float h) {
     ImGui::PopStyleColor();
   }
 
-  if (ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen)) {
-    if (ImGui::BeginTabBar("lights")) {
-      for (int i = 0; i < scene::kMaxLights; ++i) {
-        char label[24];
-        std::snprintf(label, sizeof label, "%s%d###light%d", editor_.state().lightOn[i] ? "*" : "",
-                      i, i);
-        if (ImGui::BeginTabItem(label)) {
-          lightTab_ = i;
-          lightPanel(i);
-          ImGui::EndTabItem();
-        }
+  // The sections as tabs: each fits the panel at 1280×720 (tests/window/window_layout_test).
+  noteRect("panel.controls", ImGui::GetWindowPos(),
+           ImVec2(ImGui::GetWindowPos().x + ImGui::GetWindowSize().x,
+                  ImGui::GetWindowPos().y + ImGui::GetWindowSize().y));
+  const char* tabs[] = {"Lights", "Materials", "Model, shading", "Camera"};
+  int open = -1;
+  if (ImGui::BeginTabBar("sections")) {
+    for (int t = 0; t < int(std::size(tabs)); ++t) {
+      const ImGuiTabItemFlags flags = controlsTab_ == t ? ImGuiTabItemFlags_SetSelected : 0;
+      const bool selected = ImGui::BeginTabItem(tabs[t], nullptr, flags);
+      noteItem(std::string("tab.") + tabs[t]);
+      if (selected) {
+        open = t;
+        ImGui::EndTabItem();
       }
-      ImGui::EndTabBar();
     }
+    ImGui::EndTabBar();
   }
-  if (ImGui::CollapsingHeader("Objects and materials", ImGuiTreeNodeFlags_DefaultOpen))
-    objectPanel();
-  if (ImGui::CollapsingHeader("Light model", ImGuiTreeNodeFlags_DefaultOpen)) {
-    glm::vec4 a = s.model.ambient;
-    if (ImGui::ColorEdit4("global ambient", &a.x, kColorFlags)) editor_.setModelAmbient(a);
-    bool local = s.model.localViewer, two = s.model.twoSide;
-    if (ImGui::Checkbox("local viewer", &local)) editor_.setLocalViewer(local);
-    ImGui::SameLine();
-    if (ImGui::Checkbox("two-sided", &two)) editor_.setTwoSide(two);
-    const bool separate = s.model.colorControl == scene::ColorControl::SeparateSpecular;
-    if (ImGui::RadioButton("single colour", !separate))
-      editor_.setColorControl(scene::ColorControl::Single);
-    ImGui::SameLine();
-    if (ImGui::RadioButton("separate specular", separate))
-      editor_.setColorControl(scene::ColorControl::SeparateSpecular);
+  controlsTab_ = -1;
+  switch (open) {
+    case 0:
+      if (ImGui::BeginTabBar("lights")) {
+        for (int i = 0; i < scene::kMaxLights; ++i) {
+          char label[24];
+          std::snprintf(label, sizeof label, "%s%d###light%d",
+                        editor_.state().lightOn[i] ? "*" : "", i, i);
+          if (ImGui::BeginTabItem(label)) {
+            lightTab_ = i;
+            lightPanel(i);
+            ImGui::EndTabItem();
+          }
+        }
+        ImGui::EndTabBar();
+      }
+      break;
+    case 1:
+      objectPanel();
+      break;
+    case 2: {
+      ImGui::TextDisabled("light model");
+      glm::vec4 a = s.model.ambient;
+      if (ImGui::ColorEdit4("global ambient", &a.x, kColorFlags)) editor_.setModelAmbient(a);
+      bool local = s.model.localViewer, two = s.model.twoSide;
+      if (ImGui::Checkbox("local viewer", &local)) editor_.setLocalViewer(local);
+      ImGui::SameLine();
+      if (ImGui::Checkbox("two-sided", &two)) editor_.setTwoSide(two);
+      const bool separate = s.model.colorControl == scene::ColorControl::SeparateSpecular;
+      if (ImGui::RadioButton("single colour", !separate))
+        editor_.setColorControl(scene::ColorControl::Single);
+      ImGui::SameLine();
+      if (ImGui::RadioButton("separate specular", separate))
+        editor_.setColorControl(scene::ColorControl::SeparateSpecular);
+      ImGui::Separator();
+      ImGui::TextDisabled("shading");
+      const scene::Shade shade = s.render.shade;
+      if (ImGui::RadioButton("flat", shade == scene::Shade::Flat))
+        editor_.setShade(scene::Shade::Flat);
+      ImGui::SameLine();
+      if (ImGui::RadioButton("smooth (Gouraud)", shade == scene::Shade::Smooth))
+        editor_.setShade(scene::Shade::Smooth);
+      ImGui::SameLine();
+      if (ImGui::RadioButton("phong", shade == scene::Shade::Phong))
+        editor_.setShade(scene::Shade::Phong);
+      if (shade == scene::Shade::Phong)
+        ImGui::TextWrapped(
+            "GL has no Phong shading: its triangles are drawn smooth; the reference shades per "
+            "pixel (lightlab compare uses GL probe points for it).");
+      const scene::NormalMode n = s.render.normalize;
+      ImGui::TextUnformatted("normals:");
+      if (ImGui::RadioButton("as given", n == scene::NormalMode::None))
+        editor_.setNormalize(scene::NormalMode::None);
+      ImGui::SameLine();
+      if (ImGui::RadioButton("rescale", n == scene::NormalMode::Rescale))
+        editor_.setNormalize(scene::NormalMode::Rescale);
+      ImGui::SameLine();
+      if (ImGui::RadioButton("normalize", n == scene::NormalMode::Normalize))
+        editor_.setNormalize(scene::NormalMode::Normalize);
+      break;
+    }
+    case 3: {
+      const scene::Camera& c = s.camera;
+      ImGui::Text("eye (%.2f, %.2f, %.2f)", c.eye.x, c.eye.y, c.eye.z);
+      ImGui::Text("center (%.2f, %.2f, %.2f)", c.center.x, c.center.y, c.center.z);
+      if (c.projection == scene::Projection::Perspective)
+        ImGui::Text("perspective, fovy %.1f, near %.3g, far %.3g", c.fovY, c.zNear, c.zFar);
+      else
+        ImGui::Text("orthographic, near %.3g, far %.3g", c.zNear, c.zFar);
+      ImGui::TextWrapped("Drag the picture to orbit, wheel to zoom, R to reset.");
+      break;
+    }
+    default:
+      break;
   }
-  if (ImGui::CollapsingHeader("Shading", ImGuiTreeNodeFlags_DefaultOpen)) {
-    const scene::Shade shade = s.render.shade;
-    if (ImGui::RadioButton("flat", shade == scene::Shade::Flat))
-      editor_.setShade(scene::Shade::Flat);
-    ImGui::SameLine();
-    if (ImGui::RadioButton("smooth (Gouraud)", shade == scene::Shade::Smooth))
-      editor_.setShade(scene::Shade::Smooth);
-    ImGui::SameLine();
-    if (ImGui::RadioButton("phong", shade == scene::Shade::Phong))
-      editor_.setShade(scene::Shade::Phong);
-    if (shade == scene::Shade::Phong)
-      ImGui::TextWrapped(
-          "GL has no Phong shading: its triangles are drawn smooth; the reference shades per "
-          "pixel (lightlab compare uses GL probe points for it).");
-    const scene::NormalMode n = s.render.normalize;
-    ImGui::TextUnformatted("normals:");
-    ImGui::SameLine();
-    if (ImGui::RadioButton("as given", n == scene::NormalMode::None))
-      editor_.setNormalize(scene::NormalMode::None);
-    ImGui::SameLine();
-    if (ImGui::RadioButton("rescale", n == scene::NormalMode::Rescale))
-      editor_.setNormalize(scene::NormalMode::Rescale);
-    ImGui::SameLine();
-    if (ImGui::RadioButton("normalize", n == scene::NormalMode::Normalize))
-      editor_.setNormalize(scene::NormalMode::Normalize);
-  }
-  if (ImGui::CollapsingHeader("Camera")) {
-    const scene::Camera& c = s.camera;
-    ImGui::Text("eye (%.2f, %.2f, %.2f)", c.eye.x, c.eye.y, c.eye.z);
-    ImGui::Text("center (%.2f, %.2f, %.2f)", c.center.x, c.center.y, c.center.z);
-    ImGui::TextWrapped("Drag the picture to orbit, wheel to zoom, R to reset.");
-  }
+  // Where the open tab's contents end (the layout query: within the window).
+  const ImVec2 end = ImGui::GetCursorScreenPos();
+  noteRect("controls.end", end, end);
   ImGui::PopItemWidth();
   ImGui::End();
 }
@@ -1083,8 +1167,11 @@ void UiSession::objectPanel() {
   if (edited) allObjects_ ? editor_.setAllTessellation(m) : editor_.setTessellation(object_, m);
   std::size_t triangles = 0;
   for (const scene::Object& each : s.objects) triangles += scene::triangleCount(each.mesh);
-  ImGui::TextDisabled("%zu triangles in this object, %zu in the scene",
-                      scene::triangleCount(o.mesh), triangles);
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("triangles: %zu in this object, %zu in the scene",
+                     scene::triangleCount(o.mesh), triangles);
+  ImGui::PopStyleColor();
+  noteItem("status.triangles");
 }
 
 void UiSession::materialEditor(Face face) {
@@ -1133,6 +1220,8 @@ void UiSession::viewPanel(float x, float y, float w, float h) {
     std::snprintf(label, sizeof label, "%d %s", v + 1, names[v]);
     if (ImGui::RadioButton(label, int(view_) == v)) view_ = ViewMode(v);
   }
+  ImGui::SameLine();
+  ImGui::Checkbox("markers (M)", &markers_);
   if (view_ == ViewMode::Diff) {
     ImGui::SameLine();
     ImGui::SetNextItemWidth(std::max(80.0f, ImGui::GetContentRegionAvail().x));
@@ -1190,7 +1279,12 @@ void UiSession::viewPanel(float x, float y, float w, float h) {
   if (!result_.report.glErrors.empty())
     ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "GL error: %s",
                        result_.report.glErrors.front().c_str());
-  if (!status_.empty()) ImGui::TextDisabled("%s", status_.c_str());
+  if (!status_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("%s", status_.c_str());
+    ImGui::PopStyleColor();
+    noteItem("status.message");
+  }
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   pictures(origin, avail);
@@ -1208,6 +1302,10 @@ void UiSession::pictures(ImVec2 origin, ImVec2 area) {
   auto place = [&](int slot) {
     return ImVec2(origin.x + slot * (slotW + 8) + (slotW - size.x) / 2, origin.y);
   };
+  pictureMin_ = place(0);
+  pictureMax_ = ImVec2(pictureMin_.x + size.x, pictureMin_.y + size.y);
+  if (two) pictureMax_.x = place(1).x + size.x;
+  noteRect("picture", pictureMin_, pictureMax_);
   switch (view_) {
     case ViewMode::Gl:
       picture(glTexture_, place(0), size, "gl");
@@ -1230,6 +1328,8 @@ void UiSession::picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id
   const bool refused = gl_ && !gl_->refusals.empty() && std::string(id) != "reference";
   if (t.ready() && !refused) {
     ImGui::Image(t.id(), size);
+    // Drawn by ImGui over the texture: in no picture read back (GL's or the reference's).
+    if (markers_ && std::string(id) != "diff") markersOverlay(at, size);
   } else {
     ImGui::GetWindowDrawList()->AddRect(at, ImVec2(at.x + size.x, at.y + size.y),
                                         IM_COL32(90, 90, 90, 255));
@@ -1264,17 +1364,17 @@ void UiSession::picture(const Texture& t, ImVec2 at, ImVec2 size, const char* id
 }
 
 void UiSession::hoverTooltip(int px, int py) {
-  ImGui::BeginTooltip();
+  beginHover();
   ImGui::Text("pixel (%d, %d), row 0 at the top", px, py);
   auto rgba = [](const char* what, const float* v) {
-    ImGui::Text("%-10s %.7f %.7f %.7f %.3f", what, v[0], v[1], v[2], v[3]);
+    ImGui::Text("%-9s %.5f %.5f %.5f %.2f", what, v[0], v[1], v[2], v[3]);
   };
   if (gl_ && gl_->color && gl_->color->width > px && gl_->color->height > py)
     rgba("GL", gl_->color->at(px, py));
   const bool fresh = reference_ && reference_->output && reference_->revision == editor_.revision();
   if (!fresh || reference_->output->color.width <= px || reference_->output->color.height <= py) {
     ImGui::TextDisabled("reference: computing...");
-    ImGui::EndTooltip();
+    endHover();
     return;
   }
   const reference::RenderOutput<float>& out = *reference_->output;
@@ -1282,7 +1382,7 @@ void UiSession::hoverTooltip(int px, int py) {
   const std::size_t i = out.index(px, py);
   if (out.object[i] == reference::kNoObject) {
     ImGui::TextDisabled("background");
-    ImGui::EndTooltip();
+    endHover();
     return;
   }
   const std::size_t object = std::size_t(out.object[i]);
@@ -1291,33 +1391,38 @@ void UiSession::hoverTooltip(int px, int py) {
               scene::meshKindName(reference_->scene.objects[object].mesh.kind), out.triangle[i],
               out.frontFacing[i] ? "front" : "back");
   if (out.eyePosition.size() <= i) {
-    ImGui::EndTooltip();
+    endHover();
     return;
   }
   const glm::vec3 p = out.eyePosition[i], n = out.eyeNormal[i];
-  ImGui::Text("eye position (%.4f, %.4f, %.4f)  normal (%.4f, %.4f, %.4f)", p.x, p.y, p.z, n.x, n.y,
-              n.z);
+  ImGui::Text("eye position %.4f %.4f %.4f", p.x, p.y, p.z);
+  ImGui::Text("normal       %.4f %.4f %.4f", n.x, n.y, n.z);
   try {
     const reference::LightingSetup<float> setup =
         reference::makeSetup<float>(reference_->scene, *reference_->prepared, object);
     const reference::Terms<float> t = reference::terms(setup, glm::vec4(p, 1.0f), n, back);
     const std::vector<int> lights = reference::enabledLights(reference_->scene, object);
     ImGui::Separator();
-    ImGui::TextDisabled("GL 2.1 §2.14.1 at this pixel's surface point, in float%s",
-                        reference_->scene.render.shade == scene::Shade::Phong
-                            ? ""
-                            : " (Gouraud and flat shading light the vertices, not here)");
-    if (ImGui::BeginTable("terms", 5, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg)) {
-      auto row = [](const char* term, const glm::vec4& c, const std::string& note) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("GL 2.1 §2.14.1 at this surface point, in float%s",
+                       reference_->scene.render.shade == scene::Shade::Phong
+                           ? ""
+                           : " (Gouraud and flat shading light the vertices, not here)");
+    ImGui::PopStyleColor();
+    // Four narrow columns (the notes under the table): the window fits beside the picture.
+    std::vector<std::string> notes;
+    if (ImGui::BeginTable("terms", 4, ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg)) {
+      auto row = [&notes](const char* term, const glm::vec4& c, const std::string& note) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(term);
         for (int k = 0; k < 3; ++k) {
           ImGui::TableNextColumn();
-          ImGui::Text("%.6f", c[k]);
+          ImGui::Text("%.5f", c[k]);
         }
-        ImGui::TableNextColumn();
-        ImGui::TextDisabled("%s", note.c_str());
+        if (!note.empty() && note != "e_cm" && note != "a_cm * a_cs" &&
+            note != "clamped to [0, 1]" && note != "separate specular")
+          notes.push_back(term + std::string(": ") + note);
       };
       row("emission", t.emission, "e_cm");
       row("scene ambient", t.sceneAmbient, "a_cm * a_cs");
@@ -1339,10 +1444,127 @@ void UiSession::hoverTooltip(int px, int py) {
         row("secondary", t.result.secondary, "separate specular");
       ImGui::EndTable();
     }
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    for (const std::string& note : notes) ImGui::TextWrapped("%s", note.c_str());
+    ImGui::PopStyleColor();
   } catch (const std::exception& e) {
     ImGui::TextDisabled("terms: %s", e.what());
   }
-  ImGui::EndTooltip();
+  endHover();
+}
+
+// The hover's window: beside the picture (right, else left), else under it, never over it.
+void UiSession::beginHover() {
+  const ImGuiIO& io = ImGui::GetIO();
+  const float gap = 8;
+  const ImVec2 size = tooltipSize_;
+  ImVec2 pos(pictureMax_.x + gap, pictureMin_.y);
+  if (pos.x + size.x > io.DisplaySize.x) {
+    if (pictureMin_.x - gap - size.x >= 0)
+      pos.x = pictureMin_.x - gap - size.x;
+    else
+      pos = ImVec2(pictureMin_.x, pictureMax_.y + gap);
+  }
+  ImGui::SetNextWindowPos(pos);
+  ImGui::SetNextWindowBgAlpha(0.94f);
+  ImGui::Begin("##hover", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoFocusOnAppearing |
+                   ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 300.0f);
+}
+
+void UiSession::endHover() {
+  ImGui::PopTextWrapPos();
+  tooltipSize_ = ImGui::GetWindowSize();
+  const ImVec2 at = ImGui::GetWindowPos();
+  noteRect("tooltip", at, ImVec2(at.x + tooltipSize_.x, at.y + tooltipSize_.y));
+  ImGui::End();
+}
+
+// Each light on: its position (a disc, labelled), a spot's cone (rim and four edges), a
+// directional light's direction (from the scene's centre towards the light).
+void UiSession::markersOverlay(ImVec2 at, ImVec2 size) {
+  const EditableState& st = editor_.state();
+  const scene::Scene& s = editor_.scene();
+  const scene::Camera& c = s.camera;
+  const float aspect = s.image.height > 0 ? float(s.image.width) / float(s.image.height) : 1.0f;
+  const glm::mat4 clipFromEye =
+      c.projection == scene::Projection::Perspective
+          ? glm::perspectiveRH_NO(glm::radians(c.fovY), aspect, c.zNear, c.zFar)
+          : glm::orthoRH_NO(c.ortho[0], c.ortho[1], c.ortho[2], c.ortho[3], c.zNear, c.zFar);
+  const glm::mat4 eyeFromWorld = editor_.eyeFromWorld();
+  auto project = [&](const glm::vec3& eye, ImVec2& out) {
+    const glm::vec4 clip = clipFromEye * glm::vec4(eye, 1.0f);
+    if (clip.w <= 1e-6f) return false;
+    const glm::vec3 ndc = glm::vec3(clip) / clip.w;
+    out = ImVec2(at.x + (ndc.x + 1.0f) * 0.5f * size.x, at.y + (1.0f - ndc.y) * 0.5f * size.y);
+    return true;
+  };
+  const glm::vec3 centre = glm::vec3(eyeFromWorld * glm::vec4(c.center, 1.0f));
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->PushClipRect(at, ImVec2(at.x + size.x, at.y + size.y), true);
+  const ImU32 ink = IM_COL32(255, 230, 90, 255), shadow = IM_COL32(0, 0, 0, 200);
+  for (int i = 0; i < scene::kMaxLights; ++i) {
+    if (!st.lightOn[i]) continue;
+    const scene::Light& l = st.lights[i];
+    const glm::mat4 m = l.space == scene::LightSpace::Eye ? glm::mat4(1.0f) : eyeFromWorld;
+    const glm::vec4 pe = m * l.position;
+    char label[24];
+    ImVec2 p;
+    if (l.position.w == 0.0f) {
+      // Directional: an arrow from the centre towards the light, a third of the way to the eye.
+      const glm::vec3 d =
+          glm::length(glm::vec3(pe)) > 0 ? glm::normalize(glm::vec3(pe)) : glm::vec3(0, 0, 1);
+      const float r = std::max(0.3f * glm::length(centre), 0.5f);
+      ImVec2 q;
+      if (!project(centre + d * r, p) || !project(centre, q)) continue;
+      draw->AddLine(p, q, shadow, 3.0f);
+      draw->AddLine(p, q, ink, 1.5f);
+      std::snprintf(label, sizeof label, "L%d (w = 0)", i);
+    } else {
+      const glm::vec3 pos = glm::vec3(pe) / pe.w;
+      if (!project(pos, p)) continue;
+      if (l.isSpot()) {
+        const glm::vec3 axis3 = glm::mat3(m) * l.spotDirection;
+        if (glm::length(axis3) > 0) {
+          const glm::vec3 axis = glm::normalize(axis3);
+          const glm::vec3 helper =
+              std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+          const glm::vec3 u = glm::normalize(glm::cross(axis, helper)), v = glm::cross(axis, u);
+          // The cone down to the depth of the scene's centre along its axis (where the
+          // lit disc is, on a plane through the centre facing the spot).
+          const float along = glm::dot(centre - pos, axis);
+          const float reach = along > 0.05f ? along : std::max(glm::length(centre - pos), 0.5f);
+          const float spread = std::min(std::tan(glm::radians(l.spotCutoff)), 4.0f);
+          ImVec2 rim[24];
+          bool all = true;
+          for (int k = 0; k < 24; ++k) {
+            const float phi = 6.2831853f * float(k) / 24.0f;
+            const glm::vec3 side = u * std::cos(phi) + v * std::sin(phi);
+            all = project(pos + (axis + side * spread) * reach, rim[k]) && all;
+          }
+          if (all) {
+            draw->AddPolyline(rim, 24, shadow, ImDrawFlags_Closed, 3.0f);
+            draw->AddPolyline(rim, 24, ink, ImDrawFlags_Closed, 1.5f);
+            for (int k = 0; k < 24; k += 6) draw->AddLine(p, rim[k], ink, 1.0f);
+          }
+        }
+      }
+      std::snprintf(label, sizeof label, "L%d", i);
+    }
+    const ImU32 fill = ImGui::ColorConvertFloat4ToU32(
+        ImVec4(std::clamp(l.diffuse.r, 0.0f, 1.0f), std::clamp(l.diffuse.g, 0.0f, 1.0f),
+               std::clamp(l.diffuse.b, 0.0f, 1.0f), 1.0f));
+    draw->AddCircleFilled(p, 6.0f, fill);
+    draw->AddCircle(p, 7.0f, shadow, 0, 2.0f);
+    draw->AddCircle(p, 6.0f, ink, 0, 1.5f);
+    draw->AddText(ImVec2(p.x + 9, p.y - 7), shadow, label);
+    draw->AddText(ImVec2(p.x + 8, p.y - 8), ink, label);
+    if (p.x >= at.x && p.y >= at.y && p.x <= at.x + size.x && p.y <= at.y + size.y)
+      noteRect("marker.L" + std::to_string(i), ImVec2(p.x - 7, p.y - 7), ImVec2(p.x + 7, p.y + 7));
+  }
+  draw->PopClipRect();
 }
 
 void UiSession::listingPanel(float x, float y, float w, float h) {
@@ -1358,39 +1580,127 @@ void UiSession::listingPanel(float x, float y, float w, float h) {
                      listing_.size(), changedCount_,
                      listingCause_.empty() ? "the last edit" : listingCause_.c_str());
   ImGui::Separator();
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::TextWrapped("Drag any underlined number left or right to edit it. %s", kMatrixNote);
+  ImGui::PopStyleColor();
   ImGui::BeginChild("listing", ImVec2(0, 0), false, ImGuiWindowFlags_HorizontalScrollbar);
   const float line = ImGui::GetTextLineHeightWithSpacing();
-  if (scrollToChange_) {
+  if (scrollToChange_ && !dragging_) {
     const auto first = std::find(changed_.begin(), changed_.end(), true);
     if (first != changed_.end()) {
-      const float target = float(first - changed_.begin()) * line;
+      const std::size_t k = std::size_t(first - changed_.begin());
+      std::size_t row = 0;
+      while (row < rows_.size() && rows_[row].first < k) ++row;
+      const float target = float(row) * line;
       if (target < ImGui::GetScrollY() ||
           target > ImGui::GetScrollY() + ImGui::GetWindowHeight() - 2 * line)
         ImGui::SetScrollY(std::max(0.0f, target - 3 * line));
     }
-    scrollToChange_ = false;
+  }
+  scrollToChange_ = false;
+  // Scripted literal drag: its line scrolled into view until the press.
+  if (options_.literalDrag && frame_ <= options_.literalDrag->frame) {
+    for (std::size_t row = 0; row < rows_.size(); ++row) {
+      if (rows_[row].second ||
+          model_[rows_[row].first].text.rfind(options_.literalDrag->line, 0) != 0)
+        continue;
+      const float target = float(row) * line;
+      if (target < ImGui::GetScrollY() ||
+          target > ImGui::GetScrollY() + ImGui::GetWindowHeight() - 2 * line)
+        ImGui::SetScrollY(std::max(0.0f, target - 3 * line));
+      break;
+    }
   }
   ImGuiListClipper clipper;
-  clipper.Begin(int(listing_.size()));
+  clipper.Begin(int(rows_.size()));
   while (clipper.Step()) {
-    for (int k = clipper.DisplayStart; k < clipper.DisplayEnd; ++k) {
-      const bool hot = std::size_t(k) < changed_.size() && changed_[std::size_t(k)];
-      if (hot) {
-        const ImVec2 at = ImGui::GetCursorScreenPos();
-        ImGui::GetWindowDrawList()->AddRectFilled(
-            at,
-            ImVec2(at.x + ImGui::CalcTextSize(listing_[std::size_t(k)].c_str()).x + 16,
-                   at.y + line),
-            IM_COL32(90, 75, 0, 255));
-        ImGui::TextColored(ImVec4(1.0f, 0.9f, 0.4f, 1.0f), "> %s",
-                           listing_[std::size_t(k)].c_str());
-      } else {
-        ImGui::Text("  %s", listing_[std::size_t(k)].c_str());
+    for (int r = clipper.DisplayStart; r < clipper.DisplayEnd; ++r) {
+      const auto [k, isNote] = rows_[std::size_t(r)];
+      if (isNote) {
+        ImGui::TextDisabled("    // %s", model_[k].note.c_str());
+        continue;
       }
+      listingLine(model_[k], k < changed_.size() && changed_[k]);
     }
   }
   ImGui::EndChild();
   ImGui::End();
+  // A literal being dragged: its value is the drag's start plus the distance moved, through
+  // the editor (one undo step: the same key until the button is released).
+  if (dragging_) {
+    if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      const float dx = ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 0.0f).x;
+      if (applyLiteral(editor_, dragging_->literal,
+                       dragging_->start + dx * dragStep(dragging_->literal)))
+        ++result_.report.literalEdits;
+    } else {
+      dragging_.reset();
+    }
+  }
+}
+
+// One call, its literals underlined and draggable (the widgets' ids are the literals' keys:
+// the same across renders while the call stays).
+void UiSession::listingLine(const ListingLine& l, bool hot) {
+  const float lineHeight = ImGui::GetTextLineHeightWithSpacing();
+  const ImVec4 colour =
+      hot ? ImVec4(1.0f, 0.9f, 0.4f, 1.0f) : ImGui::GetStyleColorVec4(ImGuiCol_Text);
+  if (hot) {
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    ImGui::GetWindowDrawList()->AddRectFilled(
+        at, ImVec2(at.x + ImGui::CalcTextSize(l.text.c_str()).x + 16, at.y + lineHeight),
+        IM_COL32(90, 75, 0, 255));
+  }
+  ImGui::PushStyleColor(ImGuiCol_Text, colour);
+  ImGui::TextUnformatted(hot ? "> " : "  ");
+  std::size_t from = 0;
+  const bool scriptedTarget = options_.literalDrag &&
+                              l.text.rfind(options_.literalDrag->line, 0) == 0 &&
+                              frame_ <= options_.literalDrag->frame;
+  for (std::size_t n = 0; n < l.literals.size(); ++n) {
+    const Literal& lit = l.literals[n];
+    ImGui::SameLine(0, 0);
+    if (lit.begin > from) {
+      const std::string piece = l.text.substr(from, lit.begin - from);
+      ImGui::TextUnformatted(piece.c_str());
+      ImGui::SameLine(0, 0);
+    }
+    const std::string number = l.text.substr(lit.begin, lit.end - lit.begin);
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    const ImVec2 size = ImGui::CalcTextSize(number.c_str());
+    ImGui::InvisibleButton(lit.key.c_str(), ImVec2(size.x, ImGui::GetTextLineHeight()));
+    const bool active = ImGui::IsItemActive(), hovered = ImGui::IsItemHovered();
+    if (ImGui::IsItemActivated()) dragging_ = Dragging{lit, lit.value};
+    if (active || hovered) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeEW);
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    if (active || hovered)
+      draw->AddRectFilled(at, ImVec2(at.x + size.x, at.y + size.y),
+                          active ? IM_COL32(60, 110, 180, 255) : IM_COL32(50, 70, 100, 255));
+    draw->AddText(at, ImGui::GetColorU32(ImGuiCol_Text), number.c_str());
+    draw->AddLine(ImVec2(at.x, at.y + size.y), ImVec2(at.x + size.x, at.y + size.y),
+                  IM_COL32(120, 160, 220, 200));
+    if (scriptedTarget && int(n) == options_.literalDrag->literal)
+      dragTarget_ = ImVec2(at.x + size.x * 0.5f, at.y + size.y * 0.5f);
+    from = lit.end;
+  }
+  ImGui::SameLine(0, 0);
+  ImGui::TextUnformatted(l.text.substr(from).c_str());
+  ImGui::PopStyleColor();
+}
+
+// Scripted runs: the mouse of WindowOptions::literalDrag (after the GLFW backend read the real
+// one), as a person's hand would move it: over the literal, press, move, release.
+void UiSession::scriptedMouse() {
+  if (!scripted() || !options_.literalDrag || dragTarget_.x < 0) return;
+  const WindowOptions::LiteralDrag& d = *options_.literalDrag;
+  const int t = frame_ - d.frame;
+  if (t < 0 || t > 5) return;
+  if (t == 0) dragFound_ = true;  // the literal was drawn before the press
+  ImGuiIO& io = ImGui::GetIO();
+  const float moved = t <= 1 ? 0.0f : t == 2 ? d.pixels * 0.5f : d.pixels;
+  io.MousePos = ImVec2(dragTarget_.x + moved, dragTarget_.y);
+  io.MouseDown[0] = t >= 1 && t <= 3;
+  if (t == 5 && d.undoAfter) editor_.undo();  // as Ctrl+Z does
 }
 
 void UiSession::keysWindow() {

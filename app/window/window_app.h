@@ -5,9 +5,12 @@
 // and messages, never prints or exits; cmd_window.cpp does.
 #pragma once
 
+#include "image/image.h"
 #include "scene/scene.h"
 
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,10 +35,29 @@ struct WindowOptions {
   double hoverX = -1, hoverY = -1;
   bool showKeys = false;
   std::string exportStem;  // scripted: after the last frame, <stem>.toml and <stem>.c
+  bool markers = true;     // the lights' positions and spots' cones drawn over the picture
+  int controlsTab = 0;     // scripted: the side panel's tab open from the first frame (0…3)
+  // Scripted: the mouse drags a literal of the call listing — the `literal`-th of the first
+  // line starting with `line` — by `pixels` to the right, as a person would (press on it from
+  // frame `frame` + 1, move, release at + 4; with undoAfter, Ctrl+Z's undo at + 5).
+  struct LiteralDrag {
+    std::string line;
+    int literal = 0;
+    float pixels = 0;
+    int frame = 6;
+    bool undoAfter = false;
+  };
+  std::optional<LiteralDrag> literalDrag;
   // Tests: called at the start of every frame (e.g. to rewrite the watched file), and how
   // often the file is checked.
   std::function<void(int frame)> onFrame;
   double watchIntervalMs = 500;
+};
+
+// A named item of the last frame drawn, in window pixels (tests: the layout fits).
+struct UiRect {
+  std::string name;
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
 struct WindowReport {
@@ -52,6 +74,13 @@ struct WindowReport {
   double referenceMeanMs = 0, referenceMaxMs = 0;  // behind the UI: prepare + render
   std::vector<std::string> glErrors;  // every GL error seen (UI context and scene context)
   bool iconifyTookEffect = false;     // exercise: the window manager did iconify the window
+  // Scripted runs, the last frame: where named items were drawn ("window", "panel.controls",
+  // "tab.Lights", "controls.end", "status.triangles", "picture", "tooltip", "marker.L0", …),
+  // and the GL picture as the comparison reads it (the overlay is not in it).
+  std::vector<UiRect> layout;
+  image::Image8 glPicture;
+  std::uint64_t literalEdits = 0;  // edits made by dragging the listing's literals
+  scene::Scene scene;              // the scene at the end, with the session's edits
 };
 
 enum class WindowStatus {

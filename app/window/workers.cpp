@@ -36,6 +36,7 @@ GlResult renderGlJob(gl::SceneContext& context, const GlJob& job,
   result.color = std::make_shared<const image::Image>(std::move(result.frame.color));
   result.frame.color = image::Image();
   result.listing = splitLines(result.frame.drawn.trace.listing());
+  result.model = listingModel(result.frame.drawn.trace, job.scene);
   result.trace = std::make_shared<const gl::CallTrace>(std::move(result.frame.drawn.trace));
   result.frame.drawn.trace = gl::CallTrace();
   result.changed = previous.empty() ? std::vector<bool>(result.listing.size(), false)

@@ -8,6 +8,7 @@
 #include "reference/renderer.h"
 #include "scene/prepared.h"
 #include "scene/scene.h"
+#include "window/listing_model.h"
 
 #include <condition_variable>
 #include <cstdint>
@@ -119,6 +120,7 @@ struct GlResult {
   image::Image8 display;                       // the picture as the UI shows it (quantized)
   std::vector<std::string> listing;            // trace.listing(), one call a line
   std::vector<bool> changed;                   // per line: new since the worker's last render
+  std::vector<ListingLine> model;              // the listing's literals and notes
   std::vector<std::string> refusals;  // why GL cannot draw the scene (target = "reference")
   double prepareMs = 0;               // scene::prepare: meshes and matrices
   double totalMs = 0;                 // prepare + draw + read back

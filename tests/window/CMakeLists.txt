@@ -34,7 +34,8 @@ endif()
 # last client disconnects — a test starting during the reset found no display ("X11: Failed to
 # open display :100", window_pixels_test, 1 run in 2 of the whole suite at -j2). The screen is
 # xvfb-run's default.
-foreach(name window_pixels_test window_edit_test window_resize_test window_reload_test)
+foreach(name window_pixels_test window_edit_test window_resize_test window_reload_test
+             window_layout_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE lightlab_window GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE LIGHTLAB_SOURCE_DIR="${lightlab_root}")
