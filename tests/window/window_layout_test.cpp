@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 
@@ -66,6 +67,10 @@ TEST(WindowLayout, EverySectionAndStatusLineFitsAt1280x720) {
       SCOPED_TRACE(std::string(sceneName) + ", tab " + std::to_string(tab));
       WindowOptions o = at1280x720(sceneName);
       o.controlsTab = tab;
+      // LIGHTLAB_LAYOUT_SHOTS=DIR: each layout's screenshot is kept there (to look at it).
+      if (const char* shots = std::getenv("LIGHTLAB_LAYOUT_SHOTS"))
+        o.screenshot =
+            std::string(shots) + "/layout-" + sceneName + "-tab" + std::to_string(tab) + ".png";
       const WindowResult r = run(o);
       const std::optional<UiRect> window = find(r.report, "window");
       ASSERT_TRUE(window);
