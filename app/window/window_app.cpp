@@ -1457,15 +1457,20 @@ void UiSession::hoverTooltip(int px, int py) {
 void UiSession::beginHover() {
   const ImGuiIO& io = ImGui::GetIO();
   const float gap = 8;
-  const ImVec2 size = tooltipSize_;
-  ImVec2 pos(pictureMax_.x + gap, pictureMin_.y);
-  if (pos.x + size.x > io.DisplaySize.x) {
-    if (pictureMin_.x - gap - size.x >= 0)
-      pos.x = pictureMin_.x - gap - size.x;
-    else
+  // Anchored at the edge that faces the picture (the pivot), so that a window growing from
+  // one frame to the next (the reference's terms arrive) grows away from the picture. Which
+  // side: by the widest the window gets (its text wraps at 300 pixels), or the last width.
+  const float width = std::max(tooltipSize_.x, 340.0f);
+  ImVec2 pos(pictureMax_.x + gap, pictureMin_.y), pivot(0, 0);
+  if (pos.x + width > io.DisplaySize.x) {
+    if (pictureMin_.x - gap - width >= 0) {
+      pos.x = pictureMin_.x - gap;
+      pivot.x = 1;
+    } else {
       pos = ImVec2(pictureMin_.x, pictureMax_.y + gap);
+    }
   }
-  ImGui::SetNextWindowPos(pos);
+  ImGui::SetNextWindowPos(pos, ImGuiCond_Always, pivot);
   ImGui::SetNextWindowBgAlpha(0.94f);
   ImGui::Begin("##hover", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
