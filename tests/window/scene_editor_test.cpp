@@ -228,6 +228,35 @@ TEST(SceneEditor, PresetsAndBackMaterials) {
 // 4-term dot product rounded 4 times (≤ 4u|row|·|p|, u = 2⁻²⁴) per product, and glm::inverse
 // of a rigid transform is accurate to a few u; with |p| + |translation| ≲ 10 here the error is
 // ≲ 10 · 16u ≈ 1e-5.
+// The listing's literals (app/window/listing_model.h) edit through these: the objects drawn
+// with one GL material call's value, as one undo step; the clear colour.
+TEST(SceneEditor, MaterialOfSomeObjectsAndBackground) {
+  const scene::Scene s = gallery("material-presets");
+  ASSERT_GE(s.objects.size(), 3u);
+  SceneEditor e(s);
+  const glm::vec4 c(0.25f, 0.5f, 0.75f, 1.0f);
+  ASSERT_TRUE(e.setMaterialColorOf({1, 2}, {}, MaterialColor::Specular, c));
+  EXPECT_EQ(e.scene().objects[0].front.specular, s.objects[0].front.specular);
+  EXPECT_EQ(e.scene().objects[1].front.specular, c);
+  EXPECT_EQ(e.scene().objects[2].front.specular, c);
+  EXPECT_FALSE(e.scene().objects[1].back);  // no back material made where there was none
+  EXPECT_FALSE(e.setMaterialColorOf({1, 2}, {}, MaterialColor::Specular, c));   // equal
+  EXPECT_FALSE(e.setMaterialColorOf({1, 99}, {}, MaterialColor::Specular, c));  // no object 99
+  EXPECT_FALSE(e.setMaterialColorOf({1}, {}, MaterialColor::Specular, {kNaN, 0, 0, 1}));
+  ASSERT_TRUE(e.setShininessOf({0}, {0}, 500.0f));
+  EXPECT_EQ(e.scene().objects[0].front.shininess, 128.0f);  // GL's maximum
+  const std::size_t depth = e.undoDepth();
+  ASSERT_TRUE(e.setShininessOf({0}, {0}, 10.0f));  // the same gesture: one step
+  EXPECT_EQ(e.undoDepth(), depth);
+  e.endGesture();
+  ASSERT_TRUE(e.undo());
+  EXPECT_EQ(e.scene().objects[0].front.shininess, s.objects[0].front.shininess);
+  ASSERT_TRUE(e.setBackground({0.5f, 0.25f, 0.0f, 1.0f}));
+  EXPECT_EQ(e.scene().image.background, glm::vec4(0.5f, 0.25f, 0.0f, 1.0f));
+  ASSERT_TRUE(e.undo());
+  EXPECT_EQ(e.scene().image.background, s.image.background);
+}
+
 TEST(SceneEditor, LightSpaceSwitchKeepsTheLightInPlace) {
   scene::Scene s = gallery("point-sources");
   s.camera.eye = {3.0f, 2.0f, 6.0f};
