@@ -1518,12 +1518,17 @@ void UiSession::markersOverlay(ImVec2 at, ImVec2 size) {
     char label[24];
     ImVec2 p;
     if (l.position.w == 0.0f) {
-      // Directional: an arrow from the centre towards the light, a third of the way to the eye.
+      // Directional: a line from the scene's centre towards the light, on the screen as long
+      // as the direction's part across the view (a light straight behind the eye: a dot).
       const glm::vec3 d =
           glm::length(glm::vec3(pe)) > 0 ? glm::normalize(glm::vec3(pe)) : glm::vec3(0, 0, 1);
-      const float r = std::max(0.3f * glm::length(centre), 0.5f);
-      ImVec2 q;
-      if (!project(centre + d * r, p) || !project(centre, q)) continue;
+      const float eps = 0.01f * std::max(glm::length(centre), 1.0f);
+      ImVec2 q, e;
+      if (!project(centre, q) || !project(centre + d * eps, e)) continue;
+      const float sx = e.x - q.x, sy = e.y - q.y, len = std::sqrt(sx * sx + sy * sy);
+      const float across = std::sqrt(std::max(0.0f, 1.0f - d.z * d.z));
+      const float reach = 0.35f * std::min(size.x, size.y) * across;
+      p = len > 1e-6f ? ImVec2(q.x + sx / len * reach, q.y + sy / len * reach) : q;
       draw->AddLine(p, q, shadow, 3.0f);
       draw->AddLine(p, q, ink, 1.5f);
       std::snprintf(label, sizeof label, "L%d (w = 0)", i);
