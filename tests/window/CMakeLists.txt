@@ -17,6 +17,11 @@ endif()
 add_executable(listing_diff_test listing_diff_test.cpp)
 target_link_libraries(listing_diff_test PRIVATE lightlab_window GTest::gtest_main)
 gtest_discover_tests(listing_diff_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "window")
+# The listing's draggable literals and camera notes (OSMesa: no display).
+add_executable(listing_model_test listing_model_test.cpp)
+target_link_libraries(listing_model_test PRIVATE lightlab_window GTest::gtest_main)
+target_compile_definitions(listing_model_test PRIVATE LIGHTLAB_SOURCE_DIR="${lightlab_root}")
+gtest_discover_tests(listing_model_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "window")
 
 find_program(XVFB_RUN xvfb-run)
 if(NOT XVFB_RUN)
@@ -29,7 +34,8 @@ endif()
 # last client disconnects — a test starting during the reset found no display ("X11: Failed to
 # open display :100", window_pixels_test, 1 run in 2 of the whole suite at -j2). The screen is
 # xvfb-run's default.
-foreach(name window_pixels_test window_edit_test window_resize_test window_reload_test)
+foreach(name window_pixels_test window_edit_test window_resize_test window_reload_test
+             window_layout_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE lightlab_window GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE LIGHTLAB_SOURCE_DIR="${lightlab_root}")
