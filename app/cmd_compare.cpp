@@ -38,7 +38,7 @@ int runCompare(const CompareArgs& a) {
       return kExitBadInput;
     }
   }
-  selectDriver(a.driver);
+  if (int e = useDriver("compare", a.driver); e != kExitOk) return e;
   // The probe level's child writes only its --probe-child-out file: no --out folder (it was
   // created as ./compare, empty, wherever compare or conform ran).
   if (!a.probeIn.empty()) {
@@ -54,6 +54,7 @@ int runCompare(const CompareArgs& a) {
     return kExitBadInput;
   }
   if (!a.noSoftpipe) o.probeChild = probeChildProcess();
+  std::cout << vertexLevelSkipped(a.driver, a.levels);
   compare::SceneResult c = verify::compareScene(*scene, o);
   c.sceneHash = sceneHash(text);
   if (!a.noStability && c.exitCode != kExitEnvironment && scene::glRefusals(*scene).empty()) {
@@ -95,9 +96,7 @@ Runner addCompare(CLI::App& cmd) {
   cmd.add_option("--probe-child-in", a->probeIn)->group("");
   cmd.add_option("--probe-child-out", a->probeOut)->group("");
   cmd.add_option("--probe-chunk", a->probeChunk)->check(CLI::PositiveNumber)->group("");
-  cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
-      ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
-      ->capture_default_str();
+  addDriverOption(cmd, a->driver);
   cmd.add_option("--size", a->size, "image size WxH (default: the scene's)");
   return [a] { return runCompare(*a); };
 }

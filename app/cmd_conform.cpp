@@ -97,7 +97,8 @@ int runConform(const ConformArgs& a) {
     }
   }
   if (a.threads > 0) ::setenv("LP_NUM_THREADS", std::to_string(a.threads).c_str(), 1);
-  selectDriver(a.driver);
+  if (int e = useDriver("conform", a.driver); e != kExitOk) return e;
+  std::cout << vertexLevelSkipped(a.driver, a.levels);
   Progress progress("conform", scenes.size());
   verify::SceneStabilityChecks stabilityChecks(
       a.noStability
@@ -170,9 +171,7 @@ Runner addConform(CLI::App& cmd) {
   cmd.add_option("--stability-expected", a->stabilityExpected,
                  "known stability deviations (default: tests/expected_stability.json)");
   cmd.add_option("--threads", a->threads, "llvmpipe threads (LP_NUM_THREADS); 0: all cores");
-  cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
-      ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
-      ->capture_default_str();
+  addDriverOption(cmd, a->driver);
   cmd.add_option("--size", a->size, "image size WxH for every scene (default: each scene's)");
   return [a] { return runConform(*a); };
 }

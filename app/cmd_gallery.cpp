@@ -101,7 +101,7 @@ int runGallery(const GalleryArgs& a) {
               << ec.message() << ")\n";
     return kExitBadInput;
   }
-  selectDriver(a.driver);
+  if (int e = useDriver("gallery", a.driver); e != kExitOk) return e;
   std::vector<Entry> entries;
   std::string renderer;
   Progress progress("gallery", scenes.size());
@@ -145,10 +145,12 @@ int runGallery(const GalleryArgs& a) {
       continue;
     }
     const auto start = std::chrono::steady_clock::now();
-    GlRender r8 = renderGl(s, gl::PixelFormat::RGBA8, width, height, a.driver,
-                           gl::BackendKind::OSMesa, -1, /*rgba8AsFloat=*/false);
-    GlRender rf = r8.error.empty() ? renderGl(s, gl::PixelFormat::RGBA32F, width, height, a.driver)
-                                   : GlRender{};
+    const gl::BackendKind backend = gl::defaultBackend(a.driver);
+    GlRender r8 = renderGl(s, gl::PixelFormat::RGBA8, width, height, a.driver, backend, -1,
+                           /*rgba8AsFloat=*/false);
+    GlRender rf = r8.error.empty()
+                      ? renderGl(s, gl::PixelFormat::RGBA32F, width, height, a.driver, backend)
+                      : GlRender{};
     e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const GlRender& bad = !r8.error.empty() ? r8 : rf;
     if (!bad.error.empty()) {
@@ -198,9 +200,7 @@ Runner addGallery(CLI::App& cmd) {
   auto a = std::make_shared<GalleryArgs>();
   cmd.add_option("-o,--out", a->out, "output directory")->capture_default_str();
   cmd.add_option("--size", a->size, "image size WxH for every scene (default: each scene's)");
-  cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
-      ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
-      ->capture_default_str();
+  addDriverOption(cmd, a->driver);
   cmd.add_option("--only", a->only, "only these built-in scenes");
   cmd.add_flag("--list", a->list, "list the built-in scenes and exit");
   return [a] { return runGallery(*a); };

@@ -18,9 +18,16 @@ struct InfoArgs {
 };
 
 int runChild(const InfoArgs& a) {
-  selectDriver(a.childDriver);
   gl::BackendOptions options;
   options.kind = a.childBackend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa;
+  // What cannot run (zink on OSMesa, zink without its Vulkan ICD) is said, not tried.
+  std::string refusal = gl::backendRefusal(a.childDriver, options.kind);
+  if (refusal.empty()) refusal = gl::driverMissing(a.childDriver);
+  if (!refusal.empty()) {
+    std::cout << "error\t" << refusal << "\n";
+    return kExitEnvironment;
+  }
+  selectDriver(a.childDriver);
   options.driver = a.childDriver;
   options.width = options.height = 16;
   gl::BackendResult created = gl::createBackend(options);
@@ -41,10 +48,11 @@ std::string askChild(const std::string& backend, const std::string& driver) {
   child.argv = {self, "info", "--child-backend", backend, "--child-driver", driver};
   child.out = ChildStream::Capture;
   child.err = ChildStream::Null;
+  child.timeoutSeconds = glChildTimeout();
   const ChildResult ran = runProcess(child);
   if (!ran.started) return "error\tcannot start a child process (" + ran.startError + ")";
   std::string line = ran.out;
-  if (line.empty()) return "error\tthe child process failed (" + ran.status() + ")";
+  if (line.empty()) return "error\t" + glChildFailure("the child process", ran);
   if (!line.empty() && line.back() == '\n') line.pop_back();
   return line;
 }
@@ -65,7 +73,8 @@ int runInfo(const InfoArgs& a) {
   std::cout << versionString() << "\n\nGL renderers (one child process per driver):\n";
   bool any = false;
   for (const char* backend : {"osmesa", "egl"}) {
-    for (const char* driver : {"llvmpipe", "softpipe"}) {
+    for (const std::string& driver : gl::galliumDrivers()) {
+      if (driver == "zink" && std::string(backend) == "osmesa") continue;  // EGL only
       const auto parts = split(askChild(backend, driver));
       std::cout << "  " << backend << " / " << driver << ": ";
       if (parts[0] == "ok" && parts.size() >= 4) {

@@ -16,7 +16,7 @@ using verify::checkMemory;
 using verify::referenceBytesPerPixel;
 
 struct RenderArgs {
-  std::string scene, output, renderer = "gl", backend = "osmesa", driver = "llvmpipe", size;
+  std::string scene, output, renderer = "gl", backend, driver = "llvmpipe", size;
   std::string precision = "float";
   int threads = 0;
   int eglDevice = -1;
@@ -84,11 +84,12 @@ int runRender(const RenderArgs& a) {
       return renderReference<long double>(*scene, a, width, height, png, hash);
     return renderReference<float>(*scene, a, width, height, png, hash);
   }
-  selectDriver(a.driver);
-  GlRender r = renderGl(
-      *scene, png ? gl::PixelFormat::RGBA8 : gl::PixelFormat::RGBA32F, width, height, a.driver,
-      a.backend == "egl" ? gl::BackendKind::Egl : gl::BackendKind::OSMesa, a.eglDevice,
-      /*rgba8AsFloat=*/false);
+  const gl::BackendKind backend = a.backend.empty()    ? gl::defaultBackend(a.driver)
+                                  : a.backend == "egl" ? gl::BackendKind::Egl
+                                                       : gl::BackendKind::OSMesa;
+  if (int e = useDriver("render", a.driver, backend); e != kExitOk) return e;
+  GlRender r = renderGl(*scene, png ? gl::PixelFormat::RGBA8 : gl::PixelFormat::RGBA32F, width,
+                        height, a.driver, backend, a.eglDevice, /*rgba8AsFloat=*/false);
   if (!r.error.empty()) {
     std::cerr << "lightlab render: error: " << r.error << "\n";
     return r.exitCode;
@@ -124,16 +125,13 @@ Runner addRender(CLI::App& cmd) {
       ->check(CLI::IsMember({"float", "double", "long-double"}))
       ->capture_default_str();
   cmd.add_option("--threads", a->threads, "the reference's threads (0: every core)");
-  cmd.add_option("--backend", a->backend, "GL backend")
-      ->check(CLI::IsMember({"osmesa", "egl"}))
-      ->capture_default_str();
+  cmd.add_option("--backend", a->backend, "GL backend (default: osmesa; egl for --driver zink)")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
   cmd.add_option("--egl-device", a->eglDevice,
                  "with --backend egl: the EGL_EXT_platform_device device to use (lightlab info "
                  "lists them); -1, the default, is Mesa's surfaceless platform")
       ->check(CLI::Range(-1, 63));
-  cmd.add_option("--driver", a->driver, "Mesa's Gallium driver (GALLIUM_DRIVER)")
-      ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
-      ->capture_default_str();
+  addDriverOption(cmd, a->driver);
   cmd.add_option("--size", a->size, "image size WxH (default: the scene's)");
   return [a] { return runRender(*a); };
 }

@@ -66,7 +66,7 @@ std::vector<Case> selectedCases(const StabilityArgs& a) {
 
 gl::BackendResult tinyBackend(const std::string& driver) {
   gl::BackendOptions options;
-  options.kind = gl::BackendKind::OSMesa;
+  options.kind = gl::defaultBackend(driver);  // zink: EGL
   options.driver = driver;
   options.width = options.height = 1;
   options.format = gl::PixelFormat::RGBA32F;
@@ -85,8 +85,10 @@ int runChild(const StabilityArgs& a) {
   }
   const gl::ContextInfo info = created.backend->info();
   std::cout << "INFO\t" << info.renderer << "\t" << info.version << std::endl;
-  // softpipe crashes in feedback mode (docs/stability.md): the probe level only.
-  const bool feedback = info.renderer.rfind("softpipe", 0) != 0;
+  // softpipe crashes in feedback mode (docs/stability.md), zink does not return from it
+  // (docs/zink.md): the probe level only.
+  const bool feedback =
+      info.renderer.rfind("softpipe", 0) != 0 && info.renderer.rfind("zink", 0) != 0;
   for (std::size_t i = a.childFrom; i < cases.size(); ++i) {
     std::cout << "START\t" << i << std::endl;
     const GlCaseRun run = runCaseOnGl(*created.backend, cases[i], feedback);
@@ -151,6 +153,7 @@ DriverRun runDriver(const StabilityArgs& a, const std::string& driver, std::size
     child.argv = childArgs(a, {"--child-driver", driver, "--child-from", std::to_string(from)});
     child.out = ChildStream::Capture;
     child.err = ChildStream::Null;
+    child.timeoutSeconds = glChildTimeout();
     const ChildResult ran = runProcess(child);
     if (!ran.started) {
       out.error = "cannot start a child process (" + ran.startError + ")";
@@ -186,6 +189,7 @@ DriverRun runDriver(const StabilityArgs& a, const std::string& driver, std::size
     if (from >= count) break;
     if (!started) {
       out.error = "the " + driver + " child process gave no result (" + ran.status() + ")";
+      if (ran.timedOut) out.error = glChildFailure("the " + driver + " child process", ran);
       return out;
     }
     // It died inside case `started`.
@@ -238,11 +242,18 @@ std::optional<ReproductionFiles> writeReproduction(const StabilityArgs& a, const
                     {"--child-driver", driver, "--child-out", (dir / files.program).string()});
   repro.out = ChildStream::Capture;
   repro.err = ChildStream::Stdout;
-  const std::string childOutput = runProcess(repro).out;
+  repro.timeoutSeconds = glChildTimeout();
+  const ChildResult reproRan = runProcess(repro);
+  const std::string childOutput = reproRan.timedOut
+                                      ? glChildFailure("the reproduction's child process", reproRan)
+                                      : reproRan.out;
 
   // Compile and run it (the reproduction is checked, not assumed).
   files.verified = "not compiled (no C compiler, or --no-verify)";
-  if (a.verifyRepro) {
+  // The program is OSMesa's (cc -lOSMesa), and zink runs only through EGL.
+  if (gl::defaultBackend(driver) != gl::BackendKind::OSMesa)
+    files.verified = "not run: the program is OSMesa's, and " + driver + " runs only through EGL";
+  else if (a.verifyRepro) {
     ChildOptions build;
     build.argv = {"cc", "-O0", "-w", "repro.c", "-o", "repro", "-lOSMesa", "-lm"};
     build.cwd = dir.string();
@@ -256,9 +267,10 @@ std::optional<ReproductionFiles> writeReproduction(const StabilityArgs& a, const
         ChildOptions run;
         run.argv = {(fs::absolute(dir) / "repro").string(), "out.ppm", "out.pfm"};
         run.cwd = dir.string();
-        run.env = {{"GALLIUM_DRIVER", driver}};
+        run.env = gl::driverEnvironment(driver);
         run.out = ChildStream::Capture;
         run.err = ChildStream::Null;
+        run.timeoutSeconds = glChildTimeout();
         ran = runProcess(run);
       }
       files.verified = ran.ok() ? "compiled and run: " + ran.out : "the program failed: " + ran.out;
@@ -316,6 +328,11 @@ int runStability(const StabilityArgs& a) {
     return kExitBadInput;
   }
 
+  for (const std::string& d : a.drivers)
+    if (std::string missing = gl::driverMissing(d); !missing.empty()) {
+      std::cerr << "lightlab stability: error: --drivers " << d << ": " << missing << "\n";
+      return kExitEnvironment;
+    }
   std::map<std::string, DriverRun> drivers;
   for (const std::string& d : a.drivers) {
     std::cerr << "lightlab stability: " << cases.size() << " cases on " << d << "…\n";
@@ -415,8 +432,10 @@ Runner addStability(CLI::App& cmd) {
                  "known deviations (default: tests/expected_stability.json when found)");
   cmd.add_flag("--no-expected", a->noExpected, "every deviation is unexpected");
   cmd.add_flag("--list", a->list, "list the cases and exit");
-  cmd.add_option("--drivers", a->drivers, "GL drivers to run (default llvmpipe softpipe)")
-      ->delimiter(',');
+  cmd.add_option("--drivers", a->drivers,
+                 "GL drivers to run (default llvmpipe softpipe; zink runs through EGL)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(gl::galliumDrivers()));
   cmd.add_flag("!--no-verify", a->verifyRepro, "do not compile and run the reproductions");
   cmd.add_option("--child-driver", a->childDriver)->group("");
   cmd.add_option("--child-from", a->childFrom)->group("");

@@ -113,12 +113,15 @@ study::GlOutcome askChild(const std::string& sceneArg, const std::string& driver
                 sceneArg};
   child.out = ChildStream::Capture;
   child.err = ChildStream::Null;
+  child.timeoutSeconds = glChildTimeout();
   const ChildResult ran = runProcess(child);
   if (!ran.started) {
     out.error = "cannot start a child process (" + ran.startError + ")";
     return out;
   }
-  return study::readChildResult(ran.out, ran.status(), (dir / "gl.f32").string(), width, height);
+  return study::readChildResult(ran.out,
+                                ran.timedOut ? glChildFailure("the child", ran) : ran.status(),
+                                (dir / "gl.f32").string(), width, height);
 }
 
 int runStudy(const StudyArgs& a) {

@@ -28,7 +28,7 @@ int runTrace(const TraceArgs& a) {
       return kExitBadInput;
     }
   }
-  selectDriver(a.driver);
+  if (int e = useDriver("trace", a.driver); e != kExitOk) return e;
   // The calls are recorded as they are issued to a real context: the trace is what GL got.
   scene::PreparedScene prepared = scene::prepare(*scene, width, height);
   if (auto refusals = scene::glRefusals(*scene); !refusals.empty()) {
@@ -38,6 +38,7 @@ int runTrace(const TraceArgs& a) {
   }
   gl::BackendOptions options;
   options.driver = a.driver;
+  options.kind = gl::defaultBackend(a.driver);  // zink: recorded on EGL; the program is OSMesa's
   options.width = prepared.width;
   options.height = prepared.height;
   options.format = a.rgba8 ? gl::PixelFormat::RGBA8 : gl::PixelFormat::RGBA32F;
@@ -77,9 +78,7 @@ Runner addTrace(CLI::App& cmd) {
   cmd.add_option("scene", a->scene, "scene file or built-in scene name")->required();
   cmd.add_option("-o,--output", a->output, "write the program here (default: stdout)");
   cmd.add_option("--size", a->size, "image size WxH (default: the scene's)");
-  cmd.add_option("--driver", a->driver, "OSMesa's Gallium driver")
-      ->check(CLI::IsMember({"llvmpipe", "softpipe"}))
-      ->capture_default_str();
+  addDriverOption(cmd, a->driver);
   cmd.add_flag("--rgba8", a->rgba8, "trace an RGBA8 render (default: RGBA32F buffer)");
   cmd.add_flag("--listing", a->listing, "one call a line instead of a C program");
   cmd.add_flag("--client-arrays", a->clientArrays,

@@ -72,7 +72,57 @@ bool parseSize(const std::string& text, int& width, int& height, std::string& er
 
 void selectDriver(const std::string& driver) {
   // OSMesa reads GALLIUM_DRIVER once, at the first context: set it before any context exists.
-  ::setenv("GALLIUM_DRIVER", driver.c_str(), 1);
+  for (const auto& [name, value] : gl::driverEnvironment(driver))
+    ::setenv(name.c_str(), value.c_str(), 1);
+}
+
+CLI::Option* addDriverOption(CLI::App& cmd, std::string& driver, const std::string& help) {
+  return cmd.add_option("--driver", driver, help)
+      ->check(CLI::IsMember(gl::galliumDrivers()))
+      ->capture_default_str();
+}
+
+int useDriver(const std::string& command, const std::string& driver, gl::BackendKind backend) {
+  if (std::string refusal = gl::backendRefusal(driver, backend); !refusal.empty()) {
+    std::cerr << "lightlab " << command << ": error: --driver " << driver << ": " << refusal
+              << "\n";
+    return kExitBadInput;
+  }
+  if (std::string missing = gl::driverMissing(driver); !missing.empty()) {
+    std::cerr << "lightlab " << command << ": error: --driver " << driver << ": " << missing
+              << "\n";
+    return kExitEnvironment;
+  }
+  selectDriver(driver);
+  return kExitOk;
+}
+
+int useDriver(const std::string& command, const std::string& driver) {
+  return useDriver(command, driver, gl::defaultBackend(driver));
+}
+
+std::string vertexLevelSkipped(const std::string& driver, const std::vector<std::string>& levels) {
+  bool asked = levels.empty();
+  for (const std::string& l : levels) asked = asked || std::string("vertex").rfind(l, 0) == 0;
+  if (!asked || driver == "llvmpipe") return {};
+  if (driver == "zink")
+    return "vertex level skipped on zink: GL_FEEDBACK on zink crashes (SIGSEGV) or does not "
+           "return (docs/zink.md)\n";
+  return "vertex level skipped on " + driver + ": it crashes in feedback mode (docs/llvmpipe.md)\n";
+}
+
+double glChildTimeout() {
+  if (const char* text = std::getenv("LIGHTLAB_GL_CHILD_TIMEOUT")) {
+    char* end = nullptr;
+    const double seconds = std::strtod(text, &end);
+    if (end != text && *end == '\0' && seconds > 0) return seconds;
+  }
+  return 1800;
+}
+
+std::string glChildFailure(const std::string& what, const ChildResult& ran) {
+  return what + " failed (" + ran.status() +
+         (ran.timedOut ? "; the limit is LIGHTLAB_GL_CHILD_TIMEOUT's, in seconds" : "") + ")";
 }
 
 std::string selfPath() {
@@ -96,11 +146,12 @@ verify::ProbeChildRunner probeChildProcess() {
                   "--probe-child-out",
                   r.outPath};
     // OSMesa reads GALLIUM_DRIVER once per process: another driver needs another process.
-    child.env = {{"GALLIUM_DRIVER", r.driver}};
+    child.env = gl::driverEnvironment(r.driver);
     child.out = ChildStream::Null;
+    child.timeoutSeconds = glChildTimeout();
     const ChildResult ran = runProcess(child);
     if (ran.ok()) return {};
-    return "the " + r.driver + " child process failed (" + ran.status() + ")";
+    return glChildFailure("the " + r.driver + " child process", ran);
   };
 }
 

@@ -19,6 +19,8 @@
 
 namespace lightlab::app {
 
+struct ChildResult;  // process.h
+
 // Exit codes: 0 ok, 1 a comparison failed or a deviation was found, 2 bad input (usage, scene,
 // option, output path), 3 the environment (no GL context, no EGL display, no window display).
 // They are the outcomes the verification results carry (verify/outcome.h).
@@ -44,9 +46,35 @@ std::optional<std::vector<scene::Scene>> loadGallery();
 // "WxH" → width, height; false with a message on bad input.
 bool parseSize(const std::string& text, int& width, int& height, std::string& error);
 
-// Selects OSMesa's Gallium driver for this process (must precede the first context).
-// Returns false when a different driver was already selected by the environment.
+// Selects the Gallium driver for this process (must precede the first context): sets
+// gl::driverEnvironment(driver) (GALLIUM_DRIVER; for zink LIBGL_ALWAYS_SOFTWARE and the pinned
+// lavapipe ICD).
 void selectDriver(const std::string& driver);
+
+// --driver, the same for every command that runs GL: llvmpipe | softpipe | zink, checked.
+CLI::Option* addDriverOption(CLI::App& cmd, std::string& driver,
+                             const std::string& help =
+                                 "Mesa's Gallium driver (GALLIUM_DRIVER); "
+                                 "zink (GL on Vulkan) runs through EGL");
+// A command's driver, before its first context: refused on `backend` (zink with OSMesa: exit
+// 2), missing (zink without lavapipe's Vulkan ICD: exit 3), each with a message on stderr
+// naming `command`; else selected (selectDriver) and kExitOk.
+int useDriver(const std::string& command, const std::string& driver, gl::BackendKind backend);
+int useDriver(const std::string& command, const std::string& driver);  // its default backend
+
+// Why the vertex level (GL_FEEDBACK) does not run on `driver`, one line for stdout: softpipe
+// and zink crash in feedback mode (zink may also never return). "" on llvmpipe, or when `levels`
+// (compare --level) leave the vertex level out.
+std::string vertexLevelSkipped(const std::string& driver, const std::vector<std::string>& levels);
+
+// Seconds a GL child process may run before it is killed with a message (ChildOptions::
+// timeoutSeconds): a driver can spin forever (GL_FEEDBACK on zink). 1800 s, far above the
+// longest measured child (the softpipe probe child of `compare watt-kd-ks --size 4096x4096`);
+// LIGHTLAB_GL_CHILD_TIMEOUT (seconds) overrides it.
+double glChildTimeout();
+// "the softpipe child process: no result in 1800 s: killed (LIGHTLAB_GL_CHILD_TIMEOUT)" and
+// the like, for a GL child that failed; `what` names it.
+std::string glChildFailure(const std::string& what, const ChildResult& ran);
 
 // This program's own path (/proc/self/exe), to start child processes of it.
 std::string selfPath();

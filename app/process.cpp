@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 
 extern char** environ;
 
@@ -188,6 +189,11 @@ struct Fds {
 
 std::string ChildResult::status() const {
   if (!started) return startError;
+  if (timedOut) {
+    char text[64];
+    std::snprintf(text, sizeof text, "no result in %g s: killed", timeoutSeconds);
+    return text;
+  }
   if (signal) return "signal " + std::to_string(signal);
   return "exit status " + std::to_string(exitCode);
 }
@@ -265,16 +271,41 @@ ChildResult runProcess(const ChildOptions& o) {
   }
   r.started = true;
   gChild = pid;  // a terminating signal to this process reaches the child too
+  // The time left before ChildOptions::timeoutSeconds, in poll's milliseconds (-1: no limit;
+  // 0 once it has passed).
+  timespec begun{};
+  ::clock_gettime(CLOCK_MONOTONIC, &begun);
+  auto leftMs = [&]() -> int {
+    if (o.timeoutSeconds <= 0) return -1;
+    timespec now{};
+    ::clock_gettime(CLOCK_MONOTONIC, &now);
+    const double ran =
+        double(now.tv_sec - begun.tv_sec) + 1e-9 * double(now.tv_nsec - begun.tv_nsec);
+    const double left = o.timeoutSeconds - ran;
+    return left <= 0 ? 0 : int(std::min(left * 1000.0 + 1.0, 1e9));
+  };
+  auto kill = [&] {
+    ::kill(pid, SIGKILL);
+    r.timedOut = true;
+    r.timeoutSeconds = o.timeoutSeconds;
+  };
   char buffer[4096];
   while (readEnd[1] >= 0 || readEnd[2] >= 0) {
     pollfd p[2];
     int n = 0;
     for (int target : {1, 2})
       if (readEnd[target] >= 0) p[n++] = {readEnd[target], POLLIN, 0};
-    if (::poll(p, nfds_t(n), -1) < 0) {
+    const int left = leftMs();
+    if (left == 0) {
+      kill();
+      break;
+    }
+    const int ready = ::poll(p, nfds_t(n), left);
+    if (ready < 0) {
       if (errno == EINTR) continue;
       break;
     }
+    if (ready == 0) continue;  // the time is up: killed above, next round
     for (int k = 0; k < n; ++k) {
       if (!(p[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       const int target = p[k].fd == readEnd[1] ? 1 : 2;
@@ -292,8 +323,23 @@ ChildResult runProcess(const ChildOptions& o) {
     }
   }
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  if (o.timeoutSeconds > 0 && !r.timedOut) {
+    // Its pipes are closed (or it had none): wait for it until the time is up.
+    for (;;) {
+      const pid_t done = ::waitpid(pid, &status, WNOHANG);
+      if (done == pid || (done < 0 && errno != EINTR)) break;
+      const int left = leftMs();
+      if (left == 0) {
+        kill();
+        break;
+      }
+      const timespec step{0, 10'000'000};  // 10 ms
+      ::nanosleep(&step, nullptr);
+    }
   }
+  if (r.timedOut || o.timeoutSeconds <= 0)
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
   gChild = 0;
   if (WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);

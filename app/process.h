@@ -40,6 +40,10 @@ struct ChildOptions {
   // err = Capture: called with the child's stderr as it comes, which then is not kept in
   // ChildResult::err.
   std::function<void(std::string_view)> onStderr;
+  // > 0: the child is killed (SIGKILL) when it has run this many seconds, and
+  // ChildResult::timedOut says so. Every GL child has one: a GL driver can spin forever
+  // (GL_FEEDBACK on zink, docs/zink.md).
+  double timeoutSeconds = 0;
 };
 
 struct ChildResult {
@@ -49,8 +53,10 @@ struct ChildResult {
   int exitCode = -1;       // -1: it did not exit normally
   int signal = 0;          // the signal that ended it, 0 for none
   std::string out, err;    // what it wrote, for ChildStream::Capture
+  bool timedOut = false;   // killed after ChildOptions::timeoutSeconds
+  double timeoutSeconds = 0;
   bool ok() const { return started && exitCode == 0; }
-  // "exit status N" or "signal N" (or why it did not start), for messages.
+  // "exit status N", "signal N", "no result in N s: killed" (or why it did not start).
   std::string status() const;
 };
 

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lightlab::gl {
@@ -36,7 +37,7 @@ enum class EglOrientation {
 
 struct BackendOptions {
   BackendKind kind = BackendKind::OSMesa;
-  std::string driver = "llvmpipe";  // OSMesa's Gallium driver: llvmpipe | softpipe
+  std::string driver = "llvmpipe";  // Mesa's Gallium driver: llvmpipe | softpipe | zink (EGL only)
   int width = 512;
   int height = 512;
   PixelFormat format = PixelFormat::RGBA32F;
@@ -106,6 +107,26 @@ struct BackendResult {
 };
 
 BackendResult createBackend(const BackendOptions& options);
+
+// The Gallium drivers lightlab runs GL on: llvmpipe and softpipe (OSMesa or EGL), and zink (GL
+// on Vulkan, over lavapipe, Vulkan on the CPU: EGL only; docs/zink.md).
+const std::vector<std::string>& galliumDrivers();
+// The backend a driver runs on when none is asked for: EGL for zink (OSMesa with
+// GALLIUM_DRIVER=zink crashes in Mesa 22.3.6), OSMesa for the others.
+BackendKind defaultBackend(const std::string& driver);
+// "" when `driver` can run on `kind`; else why not, naming the backend it needs.
+std::string backendRefusal(const std::string& driver, BackendKind kind);
+// The lavapipe Vulkan ICD that zink is pinned to (VK_ICD_FILENAMES), so that a machine with a
+// GPU's Vulkan driver measures the same thing.
+inline constexpr const char* kLavapipeIcd = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
+// The environment a driver needs, set before the process's first context (lib/ sets none:
+// app/ does, for itself and for its children): GALLIUM_DRIVER, and for zink
+// LIBGL_ALWAYS_SOFTWARE=1 (the software EGL display), VK_ICD_FILENAMES=kLavapipeIcd and a
+// WAYLAND_DISPLAY that keeps libwayland's "XDG_RUNTIME_DIR is invalid" out of the output.
+std::vector<std::pair<std::string, std::string>> driverEnvironment(const std::string& driver);
+// "" when what the driver needs is installed; else what is missing (zink: lavapipe's ICD file,
+// from Debian's mesa-vulkan-drivers). An environment fault: exit 3.
+std::string driverMissing(const std::string& driver);
 
 // What EGL offers here, for `lightlab info`: client extensions, platforms, devices. Queries only
 // (no display is initialized, no context made).

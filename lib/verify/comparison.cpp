@@ -189,8 +189,8 @@ std::string runProbesToFile(const scene::Scene& scene, const scene::PreparedScen
                             const fs::path& outPath) {
   ProbeFileReader in;
   if (std::string e = in.open(inPath); !e.empty()) return e;
-  auto created = gl::createBackend(
-      {gl::BackendKind::OSMesa, driver, prepared.width, prepared.height, gl::PixelFormat::RGBA32F});
+  auto created = gl::createBackend({gl::defaultBackend(driver), driver, prepared.width,
+                                    prepared.height, gl::PixelFormat::RGBA32F});
   if (!created.backend) return created.error;
   std::ofstream out(outPath, std::ios::binary);
   const gl::ChunkedProbeResult r = gl::probePointsInChunks(
@@ -341,8 +341,9 @@ bool rasterRgba8Level(const SceneRun& run, compare::SceneResult& out) {
   const std::vector<compare::PixelClass>& classes = run.classes;
   const fs::path& dir = run.dir;
   auto t0 = Clock::now();
-  GlRender gl8 = renderGl(run.scene, gl::PixelFormat::RGBA8, run.prepared.width,
-                          run.prepared.height, run.options.driver);
+  GlRender gl8 =
+      renderGl(run.scene, gl::PixelFormat::RGBA8, run.prepared.width, run.prepared.height,
+               run.options.driver, gl::defaultBackend(run.options.driver));
   const double gl8Seconds = since(t0);
   if (!gl8.error.empty()) {
     out.error = gl8.error;
@@ -567,7 +568,7 @@ compare::SceneResult compareScene(const scene::Scene& sceneIn, const CompareOpti
   coverageScene.image.background = glm::vec4(kUncovered);
   auto t0 = Clock::now();
   GlRender glFloat = renderGl(coverageScene, gl::PixelFormat::RGBA32F, prepared.width,
-                              prepared.height, options.driver);
+                              prepared.height, options.driver, gl::defaultBackend(options.driver));
   const double glFloatSeconds = since(t0);
   if (!glFloat.error.empty()) {
     out.error = glFloat.error;

@@ -32,8 +32,8 @@ void SceneStabilityChecks::start() {
     }
   }
   gl::BackendOptions options;
-  options.kind = gl::BackendKind::OSMesa;
   options.driver = std::getenv("GALLIUM_DRIVER") ? std::getenv("GALLIUM_DRIVER") : "llvmpipe";
+  options.kind = gl::defaultBackend(options.driver);
   options.width = options.height = 1;
   options.format = gl::PixelFormat::RGBA32F;
   gl::BackendResult created = gl::createBackend(options);
@@ -41,8 +41,10 @@ void SceneStabilityChecks::start() {
     setupError_ = "a 1x1 GL context for the stability cases: " + created.error;
     return;
   }
-  // softpipe crashes in feedback mode (docs/stability.md): the probe levels only.
-  feedback_ = created.backend->info().renderer.rfind("softpipe", 0) != 0;
+  // softpipe crashes in feedback mode (docs/stability.md), zink does not return from it
+  // (docs/zink.md): the probe levels only.
+  const std::string renderer = created.backend->info().renderer;
+  feedback_ = renderer.rfind("softpipe", 0) != 0 && renderer.rfind("zink", 0) != 0;
   backend_ = std::move(created.backend);
 }
 
