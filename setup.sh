@@ -21,7 +21,7 @@ for arg in "$@"; do
 done
 
 packages=(cmake ninja-build g++ pkg-config git
-  libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri mesa-vulkan-drivers
   libglfw3-dev libglm-dev libopenimageio-dev libcli11-dev libtomlplusplus-dev
   nlohmann-json3-dev libimgui-dev libstb-dev)
 test_packages=(libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth clang libclang-rt-14-dev

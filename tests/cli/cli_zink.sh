@@ -18,8 +18,9 @@ for cmd in compare conform gallery trace; do
   grep -q 'llvmpipe,softpipe,zink' <<<"$out" || fail "$cmd --help does not list zink: $out"
 done
 
-# A GL child process that runs past its time is killed and said to be (the softpipe probe child).
-expect 3 env LIGHTLAB_GL_CHILD_TIMEOUT=0.001 "$LIGHTLAB" compare "$lit" --level probe \
+# A GL child process that runs past its time is killed and said to be (the softpipe probe child;
+# exit 1, as for any failed probe child).
+expect 1 env LIGHTLAB_GL_CHILD_TIMEOUT=0.001 "$LIGHTLAB" compare "$lit" --level probe \
   --no-stability --out timeout
 expect_err 'softpipe child process failed \(no result in 0.001 s: killed; the limit is LIGHTLAB_GL_CHILD_TIMEOUT' 'child timeout'
 

@@ -1,5 +1,6 @@
-// zink (GL on Vulkan, over lavapipe) through EGL: a lit probe point and a lit plane against the
-// GL 2.1 formula (§2.14.1) computed here by hand in double, as gl_terms_test does on OSMesa;
+// zink (GL on Vulkan, over lavapipe) through EGL: a lit plane against the GL 2.1 formula
+// (§2.14.1) computed here by hand in double, as gl_terms_test does on OSMesa; a lit probe point
+// against Mesa's known shininess-0 value (docs/lighting.md), which zink shares;
 // and the refusals that need no Vulkan (zink on OSMesa). Skipped, with the reason, where
 // lavapipe's Vulkan ICD is not installed (Debian: mesa-vulkan-drivers). docs/zink.md.
 //
@@ -82,8 +83,12 @@ TEST_F(Zink, RendererIsZinkOverLavapipe) {
 
 // One probe point (GL's equation at one GL_POINT, the probe level's way) with normal
 // (0.6, 0, 0.8), lit by a positional light with k0 = 2, the material's specular 1 and
-// shininess 0: c = a_cm·a_cs + (1/k0)·(n·VP̂ d_cm·d_cl + (n·VP > 0) s_cm·s_cl).
-TEST_F(Zink, ProbePointMatchesTheFormula) {
+// shininess 0. The specification gives c = a_cm·a_cs + (1/k0)·(n·VP̂ d_cm·d_cl + s_cm·s_cl)
+// (0⁰ = 1); Mesa's fixed-function program, with shininess 0 and an attenuated light, raises
+// n·VP̂ to the power n·VP̂ instead of 1 (docs/lighting.md, "Where GL and the specification part",
+// item 1; llvmpipe and softpipe measured). zink runs the same program, lowered to SPIR-V: the
+// test asserts Mesa's value, and that it is not the specification's.
+TEST_F(Zink, ProbePointHasMesasShininessZeroValue) {
   constexpr int kSize = 64;
   scene::Scene s;
   s.image.width = s.image.height = kSize;
@@ -110,24 +115,29 @@ TEST_F(Zink, ProbePointMatchesTheFormula) {
   const ProbeResult r = probePoints(*made.backend, s, prepared, {0}, {p}, {n}, {{32, 31}});
   ASSERT_TRUE(r.ok()) << r.error;
   ASSERT_EQ(r.landed.size(), 1u);
-  ASSERT_TRUE(r.landed[0]) << "the probe landed at (" << r.landedAt[0].x << ", " << r.landedAt[0].y
-                           << ")";
+  ASSERT_TRUE(r.landed[0]) << "the probe landed at (" << r.landedAt[0].x << ", "
+                           << r.landedAt[0].y << ")";
 
   const glm::dvec3 vp = glm::dvec3(light.position) - glm::dvec3(p);
   const double nDotVp = glm::dot(glm::dvec3(n), glm::normalize(vp));
   ASSERT_GT(nDotVp, 0.0);
   const glm::dvec3 ambient = glm::dvec3(s.model.ambient) * glm::dvec3(plane.front.ambient);
-  const glm::dvec3 lit =
-      0.5 * (nDotVp * glm::dvec3(plane.front.diffuse) * glm::dvec3(light.diffuse) +
-             glm::dvec3(plane.front.specular) * glm::dvec3(light.specular));
-  const glm::dvec3 want = ambient + lit;
+  const glm::dvec3 diffuse =
+      0.5 * nDotVp * glm::dvec3(plane.front.diffuse) * glm::dvec3(light.diffuse);
+  const glm::dvec3 specular = 0.5 * glm::dvec3(plane.front.specular) * glm::dvec3(light.specular);
+  const glm::dvec3 mesa = ambient + diffuse + std::pow(nDotVp, nDotVp) * specular;
+  const glm::dvec3 spec = ambient + diffuse + specular;
   for (int c = 0; c < 3; ++c) {
-    ASSERT_LE(want[c], 1.0);  // no clamp: Σ|term| = want ≤ 1
-    EXPECT_NEAR(r.colors[0][c], want[c], kTolerance) << "channel " << c;
+    ASSERT_LE(spec[c], 1.0);  // no clamp: Σ|term| ≤ 1
+    EXPECT_NEAR(r.colors[0][c], mesa[c], kTolerance) << "channel " << c;
+    // The two differ by 0.5·(1 − 0.98145^0.98145) ≈ 0.0091, 700 tolerances.
+    EXPECT_GT(std::abs(r.colors[0][c] - spec[c]), 100 * kTolerance) << "channel " << c;
   }
   EXPECT_EQ(r.colors[0].a, plane.front.diffuse.a);
-  std::printf("[ measured ] zink probe (%.9g %.9g %.9g), formula (%.9g %.9g %.9g)\n", r.colors[0].r,
-              r.colors[0].g, r.colors[0].b, want.r, want.g, want.b);
+  std::printf("[ measured ] zink probe (%.9g %.9g %.9g); Mesa's (n·VP)^(n·VP) (%.9g %.9g %.9g); "
+              "the specification's (%.9g %.9g %.9g)\n",
+              r.colors[0].r, r.colors[0].g, r.colors[0].b, mesa.r, mesa.g, mesa.b, spec.r, spec.g,
+              spec.b);
 }
 
 // A plane facing the viewer under a directional light at n·VP = 0.8, drawn by the Driver into
