@@ -329,7 +329,13 @@ int runStability(const StabilityArgs& a) {
   }
 
   for (const std::string& d : a.drivers)
-    if (std::string missing = gl::driverMissing(d); !missing.empty()) {
+    if (d == "zink") {
+      // The verdicts have one place for llvmpipe's runs and one for softpipe's (verdict.h).
+      std::cerr << "lightlab stability: error: --drivers zink: the suite judges llvmpipe and "
+                   "softpipe only; zink's runs of these cases are measured in docs/zink.md, and "
+                   "`conform --driver zink` checks the cases that concern each scene on zink\n";
+      return kExitBadInput;
+    } else if (std::string missing = gl::driverMissing(d); !missing.empty()) {
       std::cerr << "lightlab stability: error: --drivers " << d << ": " << missing << "\n";
       return kExitEnvironment;
     }
@@ -432,8 +438,7 @@ Runner addStability(CLI::App& cmd) {
                  "known deviations (default: tests/expected_stability.json when found)");
   cmd.add_flag("--no-expected", a->noExpected, "every deviation is unexpected");
   cmd.add_flag("--list", a->list, "list the cases and exit");
-  cmd.add_option("--drivers", a->drivers,
-                 "GL drivers to run (default llvmpipe softpipe; zink runs through EGL)")
+  cmd.add_option("--drivers", a->drivers, "GL drivers to run (default llvmpipe softpipe)")
       ->delimiter(',')
       ->check(CLI::IsMember(gl::galliumDrivers()));
   cmd.add_flag("!--no-verify", a->verifyRepro, "do not compile and run the reproductions");

@@ -358,7 +358,16 @@ BackendResult createEglBackend(const BackendOptions& options) {
   }
   if (display == EGL_NO_DISPLAY) return {nullptr, eglFailure("eglGetPlatformDisplayEXT")};
   EGLint major = 0, minor = 0;
-  if (!eglInitialize(display, &major, &minor)) return {nullptr, eglFailure("eglInitialize")};
+  if (!eglInitialize(display, &major, &minor)) {
+    std::string error = eglFailure("eglInitialize");
+    // Measured: a zink without a working Vulkan driver fails here ("ZINK: vkCreateInstance
+    // failed" from Mesa, then EGL_NOT_INITIALIZED).
+    if (options.driver == "zink")
+      error += ": zink found no working Vulkan device (lavapipe's ICD " +
+               std::string(kLavapipeIcd) +
+               ", pinned by VK_ICD_FILENAMES, did not start; Debian: mesa-vulkan-drivers)";
+    return {nullptr, error};
+  }
   auto backend = std::make_unique<EglBackend>(display, options);
   std::string error = backend->start(options.driver, software);
   if (!error.empty()) return {nullptr, error};

@@ -18,6 +18,11 @@ for cmd in compare conform gallery trace; do
   grep -q 'llvmpipe,softpipe,zink' <<<"$out" || fail "$cmd --help does not list zink: $out"
 done
 
+# The stability suite judges llvmpipe and softpipe only: zink is refused there, saying where it
+# is measured instead.
+expect 2 "$LIGHTLAB" stability --drivers zink --filter clamp-edge-one --report stab
+expect_err 'stability: error: --drivers zink: the suite judges llvmpipe and softpipe only' 'stability zink'
+
 # A GL child process that runs past its time is killed and said to be (the softpipe probe child;
 # exit 1, as for any failed probe child).
 expect 1 env LIGHTLAB_GL_CHILD_TIMEOUT=0.001 "$LIGHTLAB" compare "$lit" --level probe \
@@ -29,6 +34,16 @@ expect_err 'softpipe child process failed \(no result in 0.001 s: killed; the li
   [ "$failures" -gt 0 ] && finish
   exit 77
 }
+
+# Without the ICD (hidden in a private mount namespace, where that is allowed): exit 3, saying
+# what is missing.
+mkdir -p empty
+if unshare -m sh -c 'mount --bind "$1" /usr/share/vulkan/icd.d' sh "$WORK/empty" 2>/dev/null; then
+  expect 3 unshare -m sh -c 'mount --bind "$1" /usr/share/vulkan/icd.d && exec "$2" render "$3" --driver zink -o none.png' \
+    sh "$WORK/empty" "$LIGHTLAB" "$lit"
+  expect_err "render: error: --driver zink: zink needs lavapipe's Vulkan ICD .* \\(Debian: apt-get install mesa-vulkan-drivers\\)" 'no ICD'
+  expect_no_file none.png
+fi
 
 # Accepted: EGL by default, or asked for.
 expect 0 "$LIGHTLAB" render "$lit" --driver zink -o zink.png
