@@ -115,8 +115,8 @@ TEST_F(Zink, ProbePointHasMesasShininessZeroValue) {
   const ProbeResult r = probePoints(*made.backend, s, prepared, {0}, {p}, {n}, {{32, 31}});
   ASSERT_TRUE(r.ok()) << r.error;
   ASSERT_EQ(r.landed.size(), 1u);
-  ASSERT_TRUE(r.landed[0]) << "the probe landed at (" << r.landedAt[0].x << ", "
-                           << r.landedAt[0].y << ")";
+  ASSERT_TRUE(r.landed[0]) << "the probe landed at (" << r.landedAt[0].x << ", " << r.landedAt[0].y
+                           << ")";
 
   const glm::dvec3 vp = glm::dvec3(light.position) - glm::dvec3(p);
   const double nDotVp = glm::dot(glm::dvec3(n), glm::normalize(vp));
@@ -134,10 +134,10 @@ TEST_F(Zink, ProbePointHasMesasShininessZeroValue) {
     EXPECT_GT(std::abs(r.colors[0][c] - spec[c]), 100 * kTolerance) << "channel " << c;
   }
   EXPECT_EQ(r.colors[0].a, plane.front.diffuse.a);
-  std::printf("[ measured ] zink probe (%.9g %.9g %.9g); Mesa's (n·VP)^(n·VP) (%.9g %.9g %.9g); "
-              "the specification's (%.9g %.9g %.9g)\n",
-              r.colors[0].r, r.colors[0].g, r.colors[0].b, mesa.r, mesa.g, mesa.b, spec.r, spec.g,
-              spec.b);
+  std::printf(
+      "[ measured ] zink probe (%.9g %.9g %.9g); Mesa's (n·VP)^(n·VP) (%.9g %.9g %.9g); "
+      "the specification's (%.9g %.9g %.9g)\n",
+      r.colors[0].r, r.colors[0].g, r.colors[0].b, mesa.r, mesa.g, mesa.b, spec.r, spec.g, spec.b);
 }
 
 // A plane facing the viewer under a directional light at n·VP = 0.8, drawn by the Driver into
