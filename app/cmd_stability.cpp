@@ -85,7 +85,7 @@ int runChild(const StabilityArgs& a) {
   }
   const gl::ContextInfo info = created.backend->info();
   std::cout << "INFO\t" << info.renderer << "\t" << info.version << std::endl;
-  // softpipe crashes in feedback mode (docs/stability.md), zink does not return from it
+  // softpipe crashes in feedback mode (docs/stability.md), zink crashes or never returns
   // (docs/zink.md): the probe level only.
   const bool feedback =
       info.renderer.rfind("softpipe", 0) != 0 && info.renderer.rfind("zink", 0) != 0;

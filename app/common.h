@@ -68,12 +68,13 @@ int useDriver(const std::string& command, const std::string& driver);  // its de
 std::string vertexLevelSkipped(const std::string& driver, const std::vector<std::string>& levels);
 
 // Seconds a GL child process may run before it is killed with a message (ChildOptions::
-// timeoutSeconds): a driver can spin forever (GL_FEEDBACK on zink). 1800 s, far above the
-// longest measured child (the softpipe probe child of `compare watt-kd-ks --size 4096x4096`);
-// LIGHTLAB_GL_CHILD_TIMEOUT (seconds) overrides it.
+// timeoutSeconds): a driver can spin forever (GL_FEEDBACK on zink, docs/zink.md). 1800 s, a
+// margin of more than 30 over the whole of `conform` on the gallery (48 s here, every child
+// included); LIGHTLAB_GL_CHILD_TIMEOUT (seconds) overrides it.
 double glChildTimeout();
-// "the softpipe child process: no result in 1800 s: killed (LIGHTLAB_GL_CHILD_TIMEOUT)" and
-// the like, for a GL child that failed; `what` names it.
+// "the softpipe child process failed (no result in 1800 s: killed; the limit is
+// LIGHTLAB_GL_CHILD_TIMEOUT's, in seconds)" and the like, for a GL child that failed; `what`
+// names it.
 std::string glChildFailure(const std::string& what, const ChildResult& ran);
 
 // This program's own path (/proc/self/exe), to start child processes of it.

@@ -41,7 +41,7 @@ void SceneStabilityChecks::start() {
     setupError_ = "a 1x1 GL context for the stability cases: " + created.error;
     return;
   }
-  // softpipe crashes in feedback mode (docs/stability.md), zink does not return from it
+  // softpipe crashes in feedback mode (docs/stability.md), zink crashes or never returns
   // (docs/zink.md): the probe levels only.
   const std::string renderer = created.backend->info().renderer;
   feedback_ = renderer.rfind("softpipe", 0) != 0 && renderer.rfind("zink", 0) != 0;
