@@ -75,6 +75,12 @@ compare::SceneStability SceneStabilityChecks::forScene(const scene::Scene& scene
       check.what = c->what;
       check.verdict = stability::verdictName(r.verdict);
       check.why = r.why;
+      // A driver other than llvmpipe (softpipe, zink) is judged in softpipe's place: the why
+      // names the driver it was ("zink (llvmpipe …)": its first word).
+      if (!onLlvmpipe && check.why.rfind("softpipe-", 0) == 0) {
+        const std::string renderer = backend_->info().renderer;
+        check.why.replace(0, 8, renderer.substr(0, renderer.find(' ')));
+      }
       for (std::size_t k = 0; k < stability::kRenderers; ++k)
         if (stability::isGl(stability::Renderer(k)) && r.renderers[k].run)
           check.worstRatio = std::max(check.worstRatio, r.renderers[k].maxRatio);
