@@ -26,8 +26,8 @@ void SceneStabilityChecks::start() {
     }
   }
   gl::BackendOptions options;
-  options.kind = gl::BackendKind::OSMesa;
   options.driver = std::getenv("GALLIUM_DRIVER") ? std::getenv("GALLIUM_DRIVER") : "llvmpipe";
+  options.kind = gl::defaultBackend(options.driver);
   options.width = options.height = 1;
   options.format = gl::PixelFormat::RGBA32F;
   gl::BackendResult created = gl::createBackend(options);
@@ -35,8 +35,10 @@ void SceneStabilityChecks::start() {
     setupError_ = "a 1x1 GL context for the stability cases: " + created.error;
     return;
   }
-  // softpipe crashes in feedback mode (docs/stability.md): the probe levels only.
-  feedback_ = created.backend->info().renderer.rfind("softpipe", 0) != 0;
+  // softpipe crashes in feedback mode (docs/stability.md), zink crashes or never returns
+  // (docs/zink.md): the probe levels only.
+  const std::string renderer = created.backend->info().renderer;
+  feedback_ = renderer.rfind("softpipe", 0) != 0 && renderer.rfind("zink", 0) != 0;
   backend_ = std::move(created.backend);
 }
 
@@ -67,6 +69,12 @@ compare::SceneStability SceneStabilityChecks::forScene(const scene::Scene& scene
       check.what = c->what;
       check.verdict = stability::verdictName(r.verdict);
       check.why = r.why;
+      // A driver other than llvmpipe (softpipe, zink) is judged in softpipe's place: the why
+      // names the driver it was ("zink (llvmpipe …)": its first word).
+      if (!onLlvmpipe && check.why.rfind("softpipe-", 0) == 0) {
+        const std::string renderer = backend_->info().renderer;
+        check.why.replace(0, 8, renderer.substr(0, renderer.find(' ')));
+      }
       for (std::size_t k = 0; k < stability::kRenderers; ++k)
         if (stability::isGl(stability::Renderer(k)) && r.renderers[k].run)
           check.worstRatio = std::max(check.worstRatio, r.renderers[k].maxRatio);
