@@ -537,19 +537,22 @@ LL_INLINE std::uint64_t coverNarrow(const std::int32_t origin[3], const std::int
                                     std::uint64_t* coverage) {
   // E > 0 ⟺ E − 1 ≥ 0 (integers): the three tests are the sign bit of
   // (E₀ − 1) | (E₁ − 1) | (E₂ − 1), two ORs instead of three compares and two ANDs a row.
+  // The arithmetic is in U8 (wrapping, as the AVX2 build's vpaddd / vpmulld do), the sign read
+  // from its I8 view: the same bits, and no signed vector arithmetic, which GCC 12 miscompiles
+  // in the baseline build under -fsanitize=signed-integer-overflow (docs/reliability.md).
   std::uint64_t any = 0;
   const int groups = (columns + 7) / 8;
-  const I8 lane{0, 1, 2, 3, 4, 5, 6, 7};
-  I8 rowStep[3], start[3];
+  const U8 lane{0, 1, 2, 3, 4, 5, 6, 7};
+  U8 rowStep[3], start[3];
   for (int i = 0; i < 3; ++i) {
-    rowStep[i] = I8{} + stepY[i];
-    start[i] = (I8{} + (origin[i] - 1)) - lane * stepX[i];
+    rowStep[i] = U8{} + std::uint32_t(stepY[i]);
+    start[i] = (U8{} + (std::uint32_t(origin[i]) - 1u)) - lane * std::uint32_t(stepX[i]);
   }
   if (groups == 1) {  // a box of ≤ 8 columns (most small triangles): one mask a row
     const unsigned valid = (1u << columns) - 1u;
-    I8 e0 = start[0], e1 = start[1], e2 = start[2];
+    U8 e0 = start[0], e1 = start[1], e2 = start[2];
     for (int y = 0; y < rows; ++y) {
-      const std::uint64_t bits = ~signs8(e0 | e1 | e2) & valid;
+      const std::uint64_t bits = ~signs8(I8(e0 | e1 | e2)) & valid;
       e0 += rowStep[0];
       e1 += rowStep[1];
       e2 += rowStep[2];
@@ -559,11 +562,12 @@ LL_INLINE std::uint64_t coverNarrow(const std::int32_t origin[3], const std::int
     return any;
   }
   for (int g = 0; g < groups; ++g) {
-    I8 e[3];
-    for (int i = 0; i < 3; ++i) e[i] = start[i] - stepX[i] * (8 * g);
+    U8 e[3];
+    for (int i = 0; i < 3; ++i)
+      e[i] = start[i] - std::uint32_t(stepX[i]) * std::uint32_t(8 * g);
     const unsigned valid = columns - 8 * g < 8 ? (1u << (columns - 8 * g)) - 1u : 0xFFu;
     for (int y = 0; y < rows; ++y) {
-      const std::uint64_t bits = ~signs8(e[0] | e[1] | e[2]) & valid;
+      const std::uint64_t bits = ~signs8(I8(e[0] | e[1] | e[2])) & valid;
       e[0] += rowStep[0];
       e[1] += rowStep[1];
       e[2] += rowStep[2];
