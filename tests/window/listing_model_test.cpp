@@ -8,6 +8,7 @@
 #include "scene/edit.h"
 #include "scene/load.h"
 #include "scene/prepared.h"
+#include "window_test_scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -15,13 +16,6 @@
 
 namespace lightlab::window {
 namespace {
-
-scene::Scene gallery(const std::string& name) {
-  const scene::LoadResult r =
-      scene::loadScene(std::string(LIGHTLAB_SOURCE_DIR "/app/scenes/") + name + ".toml");
-  EXPECT_TRUE(r.ok()) << (r.diagnostics.empty() ? "" : r.diagnostics.front().format());
-  return r.ok() ? *r.scene : scene::Scene{};
-}
 
 gl::CallTrace trace(const scene::Scene& s) {
   const scene::PreparedScene prepared = scene::prepare(s);

@@ -6,6 +6,7 @@
 #include "scene/mesh.h"
 #include "scene/presets.h"
 #include "scene/write.h"
+#include "window_test_scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -16,12 +17,7 @@
 namespace lightlab::scene {
 namespace {
 
-scene::Scene gallery(const std::string& name) {
-  const scene::LoadResult r =
-      scene::loadScene(std::string(LIGHTLAB_SOURCE_DIR "/app/scenes/") + name + ".toml");
-  EXPECT_TRUE(r.ok()) << (r.diagnostics.empty() ? "" : r.diagnostics.front().format());
-  return r.ok() ? *r.scene : scene::Scene{};
-}
+using window::gallery;
 
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 const float kInf = std::numeric_limits<float>::infinity();

@@ -6,6 +6,7 @@
 #include "image/image.h"
 #include "scene/load.h"
 #include "window/window_app.h"
+#include "window_test_scenes.h"
 
 #include <gtest/gtest.h>
 
@@ -15,15 +16,6 @@
 
 namespace lightlab::window {
 namespace {
-
-scene::Scene gallery(const std::string& name) {
-  const scene::LoadResult r =
-      scene::loadScene(std::string(LIGHTLAB_SOURCE_DIR "/app/scenes/") + name + ".toml");
-  EXPECT_TRUE(r.ok()) << (r.diagnostics.empty() ? "" : r.diagnostics.front().format());
-  scene::Scene s = r.ok() ? *r.scene : scene::Scene{};
-  s.name = name;
-  return s;
-}
 
 WindowOptions at1280x720(const std::string& scene) {
   WindowOptions o;

@@ -10,6 +10,7 @@
 #include "scene/load.h"
 #include "scene/prepared.h"
 #include "window/window_app.h"
+#include "window_test_scenes.h"
 
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
@@ -21,15 +22,6 @@
 
 namespace lightlab::window {
 namespace {
-
-scene::Scene gallery(const std::string& name) {
-  const scene::LoadResult r =
-      scene::loadScene(std::string(LIGHTLAB_SOURCE_DIR "/app/scenes/") + name + ".toml");
-  EXPECT_TRUE(r.ok()) << (r.diagnostics.empty() ? "" : r.diagnostics.front().format());
-  scene::Scene s = r.ok() ? *r.scene : scene::Scene{};
-  s.name = name;
-  return s;
-}
 
 image::Image8 osmesa(const scene::Scene& s) {
   const scene::PreparedScene prepared = scene::prepare(s);

@@ -3,20 +3,12 @@
 // Runs under xvfb-run.
 #include "scene/load.h"
 #include "window/window_app.h"
+#include "window_test_scenes.h"
 
 #include <gtest/gtest.h>
 
 namespace lightlab::window {
 namespace {
-
-scene::Scene gallery(const std::string& name) {
-  const scene::LoadResult r =
-      scene::loadScene(std::string(LIGHTLAB_SOURCE_DIR "/app/scenes/") + name + ".toml");
-  EXPECT_TRUE(r.ok()) << (r.diagnostics.empty() ? "" : r.diagnostics.front().format());
-  scene::Scene s = r.ok() ? *r.scene : scene::Scene{};
-  s.name = name;
-  return s;
-}
 
 TEST(WindowResize, SurvivesResizeAndIconify) {
   WindowOptions options;
