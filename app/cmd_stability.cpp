@@ -280,6 +280,26 @@ std::optional<ReproductionFiles> writeReproduction(const StabilityArgs& a, const
                      "lightlab stability case " + c.name + ": " + c.what + "\n" + r.why +
                          "\nSpecification: " + c.spec + "\nExpected at the probe: " + expected);
   }
+  // The reproduction's scene as pictures: GL on the driver that deviated, and the reference
+  // (`lightlab render`, a child each: this process's GL is llvmpipe whatever the driver).
+  struct Picture {
+    const char* file;
+    const char* renderer;
+    std::string* into;
+  };
+  for (const Picture& p : {Picture{"gl.png", "gl", &files.glPicture},
+                           Picture{"reference.png", "reference", &files.referencePicture}}) {
+    ChildOptions render;
+    render.argv = {
+        selfPath(),   "render",  (dir / files.scene).string(), "-o", (dir / p.file).string(),
+        "--renderer", p.renderer};
+    if (std::string(p.renderer) == "gl")
+      render.argv.insert(render.argv.end(), {"--driver", driver});
+    render.out = ChildStream::Null;
+    render.err = ChildStream::Null;
+    render.timeoutSeconds = glChildTimeout();
+    if (runProcess(render).ok()) *p.into = p.file;
+  }
   return files;
 }
 

@@ -112,7 +112,7 @@ TEST(StabilityReport, ThePageSaysWhatWasFoundFirstTheTableThenTheEnvironmentLast
   in.results[1].c = &cases[1];
   in.results[1].verdict = Verdict::Ok;
   in.reproductions = {{cases[0].name, "repro/x", "scene.toml", "repro.c", "README.txt", "llvmpipe",
-                       "compiled and run"}};
+                       "compiled and run", "gl.png", "reference.png"}};
   in.provenance = {{"gl", "llvmpipe (LLVM 15)"}, {"cpu", "avx2"}};
   const std::string html = reportHtml(in);
   const std::size_t found = html.find("<h2>What was found</h2>");
@@ -136,6 +136,16 @@ TEST(StabilityReport, ThePageSaysWhatWasFoundFirstTheTableThenTheEnvironmentLast
                       words),
             std::string::npos);
   EXPECT_LT(html.find("href=\"repro/x/repro.c\"", deviation), table);
+  // Its picture: GL's and the reference's renders of the reproduction's scene, beside its words.
+  const std::size_t glPicture = html.find("<img src=\"repro/x/gl.png\" alt=\"GL llvmpipe\">");
+  const std::size_t referencePicture = html.find("<img src=\"repro/x/reference.png\"");
+  EXPECT_GT(glPicture, deviation);
+  EXPECT_LT(glPicture, table);
+  EXPECT_GT(referencePicture, glPicture);
+  EXPECT_LT(referencePicture, table);
+  in.reproductions[0].glPicture = in.reproductions[0].referencePicture = "";
+  EXPECT_EQ(reportHtml(in).find("<figure class=\"repro\">"), std::string::npos)
+      << "no picture where the renders failed";
   // The environment as a table, not a JSON dump, and only at the end.
   EXPECT_EQ(html.find("<pre>{"), std::string::npos);
   EXPECT_GT(html.find("<th>gl</th><td>llvmpipe (LLVM 15)</td>"), environment);

@@ -163,8 +163,14 @@ nlohmann::json reportJson(const ReportInput& in) {
     k["probes"] = probes;
     for (const ReproductionFiles& f : in.reproductions) {
       if (f.caseName != c.name) continue;
-      k["reproduction"] = {{"dir", f.dir},       {"scene", f.scene},   {"program", f.program},
-                           {"readme", f.readme}, {"driver", f.driver}, {"verified", f.verified}};
+      k["reproduction"] = {{"dir", f.dir},
+                           {"scene", f.scene},
+                           {"program", f.program},
+                           {"readme", f.readme},
+                           {"driver", f.driver},
+                           {"verified", f.verified},
+                           {"gl_picture", f.glPicture},
+                           {"reference_picture", f.referencePicture}};
     }
     k["expected"] = isListed(in.expected, c.name);
     cases.push_back(k);
@@ -219,7 +225,10 @@ std::string reportHtml(const ReportInput& in) {
            "td.n{text-align:right;font-family:monospace}tr.deviation{background:#fdd}"
            "tr.undefined{background:#eef}tr.refused{background:#efe}tr.ok{background:#fff}"
            "code,pre{font-size:12px}details{margin:.4em 0}h3{margin-bottom:.2em}"
-           ".found{max-width:70em}.found li{margin:.3em 0}.new{color:#cf222e;font-weight:bold}\n")
+           ".found{max-width:70em}.found li{margin:.3em 0}.new{color:#cf222e;font-weight:bold}"
+           "figure.repro{display:inline-block;margin:.3em 1em 0 0;vertical-align:top}"
+           "figure.repro img{width:256px;height:256px;image-rendering:pixelated}"
+           "figure.repro figcaption{font-size:12px}\n")
     << "<h1>lightlab stability</h1>\n";
 
   // What was found, first, in plain words.
@@ -281,6 +290,19 @@ std::string reportHtml(const ReportInput& in) {
         << compare::htmlEscape(f.dir + "/" + f.program) << "\">C program</a>, <a href=\""
         << compare::htmlEscape(f.dir + "/" + f.readme) << "\">README</a>. "
         << compare::htmlEscape(f.verified) << "</li>";
+      if (!f.glPicture.empty() || !f.referencePicture.empty()) {
+        o << "<li><b>The picture</b> (the reproduction's scene, 4× enlarged):";
+        for (const auto* p : {&f.glPicture, &f.referencePicture}) {
+          if (p->empty()) continue;
+          const std::string who = p == &f.glPicture
+                                      ? "GL " + f.driver
+                                      : std::string("the reference (the specification)");
+          o << " <figure class=\"repro\"><img src=\"" << compare::htmlEscape(f.dir + "/" + *p)
+            << "\" alt=\"" << compare::htmlEscape(who) << "\"><figcaption>"
+            << compare::htmlEscape(who) << "</figcaption></figure>";
+        }
+        o << "</li>";
+      }
     }
     if (!reproduced) o << "<li><b>Reproduction:</b> none written.</li>";
     o << "<li><a href=\"#" << compare::htmlEscape(c.name) << "\">every value of the case</a></li>"

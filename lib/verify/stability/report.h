@@ -44,6 +44,9 @@ struct ReproductionFiles {
   std::string readme;    // README.txt
   std::string driver;    // the driver it reproduces on
   std::string verified;  // what the compiled program printed, or why it was not run
+  // The reproduction's scene rendered (file names in `dir`; "" where the render failed): by GL
+  // on `driver`, and by the reference, so that the page shows the deviation, not only says it.
+  std::string glPicture, referencePicture;
 };
 
 struct ReportInput {
